@@ -21,6 +21,8 @@ void gravity_gradient_torque(const double s[3][3], const double inertia[3][3], d
                              reference_frame frame, double time, double m_g[3])
 {
     double radius_reference[3] = {0.0, 1.0, 0.0};
+    /* inertial frame: the orbital frame of time 0 turned by -n t about z0, at the
+     * FMU's absolute time (docs/MODEL.md, "Gravity-gradient torque") */
     if (frame == FRAME_INERTIAL) {
         radius_reference[0] = sin(n * time);
         radius_reference[1] = cos(n * time);

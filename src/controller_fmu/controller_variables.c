@@ -11,7 +11,9 @@ const fmu_model_info FMU_MODEL_INFO = {
     .model_identifier = "AttitudeController",
     .guid = MODEL_GUID,
     .description = "Decomposition attitude controller (kinematic loop omega_c, dynamic loop M_c) in one of four "
-                   "parameter sets, for a constant attitude or an Euler-angle program (Volosov & Shevchenko 2021)",
+                   "parameter sets, for a constant attitude or an Euler-angle program (Volosov & Shevchenko 2021, "
+                   "who derive the angle and Rodrigues laws; the quaternion and MRP laws are this project's "
+                   "extension)",
     .default_stop_time = 100.0,
     .default_step_size = 0.1,
     .data_size = sizeof(controller_data),

@@ -28,7 +28,7 @@ enum { CONTROLLER_ATTITUDE_INPUT = 1, CONTROLLER_RATE_INPUT = 2 };
     FMU_VECTOR3(CONNECTED_INPUT, PREFIX "omega", MEMBER omega, 0.0, 0.0, 0.0, "rad/s", "deg/s", \
                 CONTROLLER_RATE_INPUT, "measured absolute angular rate, body axes"), \
     FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "M_c", MEMBER result.m_c, 0.0, 0.0, 0.0, "N.m", NULL, \
-                CONTROLLER_ATTITUDE_INPUT | CONTROLLER_RATE_INPUT, "control torque, body axes (35), (45), (P.6)"), \
+                CONTROLLER_ATTITUDE_INPUT | CONTROLLER_RATE_INPUT, "control torque, body axes (35), (45), (P.6); the same form for the extension laws"), \
     FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "omega_c", MEMBER result.omega_c, 0.0, 0.0, 0.0, "rad/s", "deg/s", \
                 CONTROLLER_ATTITUDE_INPUT, "required rate of the kinematic loop (31), (41), (P.3)"), \
     FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "omega_c_dot", MEMBER result.omega_c_dot, 0.0, 0.0, 0.0, "rad/s2", \
@@ -38,13 +38,20 @@ enum { CONTROLLER_ATTITUDE_INPUT = 1, CONTROLLER_RATE_INPUT = 2 };
                     "kinematic Lyapunov function (p - p_S)^T (p - p_S) (29), (39); rad2 for the angle law"), \
     FMU_REAL_OUTPUT(PREFIX "V_d", MEMBER result.v_d, 0.0, "rad2/s2", NULL, \
                     CONTROLLER_ATTITUDE_INPUT | CONTROLLER_RATE_INPUT, \
-                    "dynamic Lyapunov function |omega - omega_c|^2 / 2 (33)"), \
+                    "dynamic Lyapunov function (omega - omega_c)^T (omega - omega_c) / 2 (33), unweighted; " \
+                    "exp(-2t/tau) under the full law"), \
+    FMU_REAL_OUTPUT(PREFIX "V_d_J", MEMBER result.v_d_j, 0.0, "J", NULL, \
+                    CONTROLLER_ATTITUDE_INPUT | CONTROLLER_RATE_INPUT, \
+                    "J-weighted dynamic Lyapunov function (omega - omega_c)^T J (omega - omega_c) / 2 (P.4), " \
+                    "the controller's J; exp(-2t/tau) under the full law (P.7)"), \
     FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "Phi_s", MEMBER phi_s, 0.0, 0.0, 0.0, "rad", "deg", 0, \
                 "current target in Euler-Krylov angles"), \
     FMU_REAL_OUTPUT(PREFIX "attitudeError", MEMBER attitude_error, 0.0, "rad", "deg", CONTROLLER_ATTITUDE_INPUT, \
                     "rotation angle from the measured attitude to the target"), \
     FMU_ENUMERATION_PARAMETER(PREFIX "law", MEMBER law_set, 1, PARAMETERIZATION_TYPE, \
-                              "parameter set of the control law and of the attitude input it reads"), \
+                              "parameter set of the control law and of the attitude input it reads; the paper derives " \
+                              "EulerKrylov312 and Rodrigues, Quaternion and ModifiedRodrigues are this project's " \
+                              "extension"), \
     FMU_REAL_PARAMETER(PREFIX "tau", MEMBER law.tau, 0.5, "s", NULL, "time constant of both loops, > 0"), \
     FMU_MATRIX33_DIAGONAL(FMU_REAL_PARAMETER, PREFIX "J", MEMBER law.inertia, 1.0, "kg.m2", NULL, \
                           "the controller's model of the inertia tensor (symmetric, positive definite)"), \
@@ -52,11 +59,13 @@ enum { CONTROLLER_ATTITUDE_INPUT = 1, CONTROLLER_RATE_INPUT = 2 };
                        "the controller's gravitational parameter"), \
     FMU_REAL_PARAMETER(PREFIX "R", MEMBER radius, 6.878137e6, "m", NULL, "the controller's orbit radius"), \
     FMU_ENUMERATION_PARAMETER(PREFIX "referenceFrame", MEMBER orbit.reference_frame, 1, REFERENCE_FRAME_TYPE, \
-                              "frame the attitude is given relative to"), \
+                              "frame the attitude is given relative to; inertial: the orbital frame of t = 0, the radius " \
+                              "direction (sin nt, cos nt, 0) at the FMU's absolute time t"), \
     FMU_BOOLEAN_PARAMETER(PREFIX "feedforward", MEMBER law.feedforward, 1, \
                           "use the feed-forward domega_c/dt (37), (47), (P.8); false: domega_c/dt = 0"), \
     FMU_BOOLEAN_PARAMETER(PREFIX "compensateGravityGradient", MEMBER law.compensate_gravity_gradient, 1, \
-                          "cancel the modelled gravity-gradient torque (the -M_g of (35))"), \
+                          "cancel the modelled gravity-gradient torque (the -M_g of (35)); in the inertial " \
+                          "frame at the orbit phase n t, t the FMU's absolute time"), \
     FMU_VECTOR3(FMU_REAL_PARAMETER, PREFIX "Phi_target", MEMBER phi_target, 0.0, 0.0, 0.0, "rad", "deg", \
                 "constant target angles (law EulerKrylov312), or the program's offset"), \
     FMU_VECTOR4(FMU_REAL_PARAMETER, PREFIX "Lambda_target", MEMBER lambda_target, 1.0, 0.0, 0.0, 0.0, "1", NULL, \

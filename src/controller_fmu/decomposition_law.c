@@ -36,6 +36,9 @@ void decomposition_law(const attitude_parameterization *set, const law_parameter
         rate_error[i] = omega[i] - result->omega_c[i];
         result->v_d += 0.5 * rate_error[i] * rate_error[i]; /* (33) */
     }
+    double j_rate_error[3];
+    mat3_mul_vec(law->inertia, rate_error, j_rate_error);
+    result->v_d_j = 0.5 * vec3_dot(rate_error, j_rate_error); /* (P.4) */
 
     /* (37)/(38), (47)/(48), (P.8):
      * domega_C/dt = -[omega x] S omega0 + k dB^-1/dt u + k B^-1 [d2p_S/dt2 - (dp/dt - dp_S/dt) / (2 tau)] */

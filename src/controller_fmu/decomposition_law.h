@@ -20,6 +20,7 @@ typedef struct {
     double m_c[3];          /* N.m */
     double v_c;             /* kinematic Lyapunov function (29), (39) */
     double v_d;             /* dynamic Lyapunov function (33), rad2/s2 */
+    double v_d_j;           /* its J-weighted form (P.4), J */
 } law_result;
 
 typedef struct {

@@ -13,6 +13,7 @@ const unit_definition UNIT_DEFINITIONS[] = {
     {"rad/s2", 0, 0, -2, 1, "deg/s2", DEGREES_PER_RADIAN},
     {"rad2/s2", 0, 0, -2, 2, NULL, 1.0},
     {"N.m", 1, 2, -2, 0, NULL, 1.0},
+    {"J", 1, 2, -2, 0, NULL, 1.0},
     {"kg.m2", 1, 2, 0, 0, NULL, 1.0},
     {"m3/s2", 0, 3, -2, 0, NULL, 1.0},
 };

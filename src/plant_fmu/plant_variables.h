@@ -37,9 +37,11 @@ enum { PLANT_TORQUE_INPUT = 1 };
                        "gravitational parameter of the central body"), \
     FMU_REAL_PARAMETER(PREFIX "R", MEMBER radius, 6.878137e6, "m", NULL, "radius of the circular orbit"), \
     FMU_ENUMERATION_PARAMETER(PREFIX "referenceFrame", MEMBER reference_frame, 1, REFERENCE_FRAME_TYPE, \
-                              "frame the attitude is given relative to"), \
+                              "frame the attitude is given relative to; inertial: the orbital frame of t = 0, the radius " \
+                              "direction (sin nt, cos nt, 0) at the FMU's absolute time t"), \
     FMU_BOOLEAN_PARAMETER(PREFIX "gravityGradient", MEMBER gravity_gradient, 1, \
-                          "apply the gravity-gradient torque"), \
+                          "apply the gravity-gradient torque; in the inertial frame at the orbit phase n t, " \
+                          "t the FMU's absolute time"), \
     FMU_ENUMERATION_PARAMETER(PREFIX "parameterization", MEMBER parameterization, 1, PARAMETERIZATION_TYPE, \
                               "attitude parameter set that is integrated"), \
     FMU_VECTOR3(FMU_REAL_PARAMETER, PREFIX "Phi_start", MEMBER phi_start, 0.0, 0.0, 0.0, "rad", "deg", \
