@@ -5,10 +5,12 @@ reference model of tests/reference/ and against the analytic properties of the l
   and held at each communication point, plant solved exactly) to 1e-8 rad.
 - Against the continuous closed loop the error shrinks about linearly with H.
 - Full law with omega(0) = omega_c(0): V_c(t) = V_c(0) exp(-t/tau) (32), (42) for the angle,
-  Rodrigues and MRP laws; V_d(t) = V_d(0) exp(-2t/tau) (errata 2) from any omega(0);
-  the quaternion law's V_c decreases monotonically.
-- The appendix run: the simplified law tracks with a small steady error, the full law's
-  error vanishes but for the sampling, both as the reference model says."""
+  Rodrigues and MRP laws; V_d and V_d_J decay as exp(-2t/tau) (errata 2) from any omega(0);
+  the quaternion law's V_c follows the logistic of dV_c/dt = -(V_c/tau)(1 - V_c/4) and
+  decreases monotonically.
+- The appendix run: the simplified law tracks with a small steady error, 2 tau^2 Omega^2 A
+  per angle, the full law's error vanishes but for the sampling, both as the reference
+  model says."""
 import json
 from pathlib import Path
 
@@ -109,12 +111,47 @@ def test_kinematic_lyapunov_function_decays_exactly_exponentially(scenario):
 
 
 @pytest.mark.parametrize("scenario", ["problem1-euler", "problem2-rodrigues", "problem2-quaternion", "problem2-mrp"])
-def test_dynamic_lyapunov_function_decays_at_twice_the_rate(scenario):
+def test_dynamic_lyapunov_functions_decay_at_twice_the_rate(scenario):
+    """V_d (33) and its J-weighted form V_d_J (P.4), each as the output defines it, both
+    decay as exp(-2t/tau) ((36), (46), (P.7) with errata 2)."""
     tau = TAU[scenario]
     rate = required_rate_at_start(scenario) + [0.01, -0.005, 0.008]
-    values = run(scenario, stop_time=tau, step_size=SMALL_STEP, record_interval=500, parameters=starting_at(rate))
-    decay = values["V_d"] / values["V_d"][0]
-    assert np.max(np.abs(decay / np.exp(-2.0 * values["time"] / tau) - 1.0)) < 1e-4
+    result = simulate(scenario, stop_time=tau, step_size=SMALL_STEP, record_interval=500,
+                      parameters=starting_at(rate))
+    values = result.values
+    inertia = np.array([[result.parameters[f"controller.J[{i},{j}]"] for j in (1, 2, 3)] for i in (1, 2, 3)])
+    rate_error = (np.column_stack([values[f"omega[{i}]"] for i in (1, 2, 3)])
+                  - np.column_stack([values[f"omega_c[{i}]"] for i in (1, 2, 3)]))
+    np.testing.assert_allclose(values["V_d"], 0.5 * np.einsum("ti,ti->t", rate_error, rate_error), rtol=1e-12)
+    np.testing.assert_allclose(values["V_d_J"], 0.5 * np.einsum("ti,ij,tj->t", rate_error, inertia, rate_error),
+                               rtol=1e-12)
+    for name in ("V_d", "V_d_J"):
+        decay = values[name] / values[name][0]
+        assert np.max(np.abs(decay / np.exp(-2.0 * values["time"] / tau) - 1.0)) < 1e-4, name
+
+
+def logistic(v0, time, tau):
+    """The solution of dV/dt = -(V/tau)(1 - V/4) from V(0) = v0."""
+    decay = v0 / (4.0 - v0) * np.exp(-time / tau)
+    return 4.0 * decay / (1.0 + decay)
+
+
+def test_quaternion_kinematic_lyapunov_function_follows_the_logistic_law():
+    """Full quaternion law, constant target, omega(0) = omega_c(0): dV_c/dt = -(V_c/tau)(1 - V_c/4)
+    (docs/MODEL.md), so V_c(t) is the logistic. The FMUs carry the zero-order hold's error,
+    O(H): measured 3.69e-3 H relative over 2 tau, halving with H to 1e-5, so the Richardson
+    extrapolation 2 V_c(H/2) - V_c(H) removes it (2.4e-11 left at H = 1e-3) and meets 1e-9."""
+    scenario = "problem2-quaternion"
+    tau = TAU[scenario]
+    start = starting_at(required_rate_at_start(scenario))
+    coarse, fine = (run(scenario, stop_time=2.0 * tau, step_size=step, record_interval=round(0.5 / step),
+                        parameters=start) for step in (1e-3, 5e-4))
+    assert np.array_equal(coarse["time"], fine["time"])
+    expected = logistic(fine["V_c"][0], fine["time"], tau)
+    errors = [np.max(np.abs(values["V_c"] / expected - 1.0)) for values in (coarse, fine)]
+    assert 1.98 < errors[0] / errors[1] < 2.02, errors
+    extrapolated = 2.0 * fine["V_c"] - coarse["V_c"]
+    assert np.max(np.abs(extrapolated / expected - 1.0)) < 1e-9
 
 
 def test_quaternion_kinematic_lyapunov_function_decreases_monotonically():
@@ -148,6 +185,31 @@ def test_appendix_run_tracks_as_the_reference_model_says():
     assert expected_simplified < np.radians(0.05)
     assert steady_tracking_error(full) < 1e-2 * steady_tracking_error(simplified)
     assert continuous_full < 1e-9
+
+
+def test_simplified_law_lags_the_program_by_the_linearised_amount():
+    """Simplified law (domega_c/dt = 0), J = I, omega0 = 0: tau domega/dt + omega = omega_c and
+    omega_c = B^-1 [dPhi_S/dt - (Phi - Phi_S)/(2 tau)]. Per angle, linearised, the error e = Phi - Phi_S
+    obeys tau e'' + e' + e/(2 tau) = -tau Phi_S'', so for a sine of amplitude A and frequency
+    Omega (tau Omega = 0.03) its steady amplitude is 2 tau^2 Omega^2 A: 0.0296 deg for theta and
+    0.0123 deg for psi (docs/MODEL.md). The neglected terms are of relative order
+    (tau Omega)^2 ~ 1e-3; the run at H = 0.01 s agrees to about 1e-4. The constant gamma_S
+    lags only through the coupling B dB^-1/dt: 2 tau^2 cos(gamma) dpsi_S/dt dtheta_S/dt."""
+    tau, late = 0.5, 100.0
+    values = cosimulation_at("paper-tracking", 0.01)
+    steady = values["time"] >= late
+    time = values["time"][steady]
+
+    def lag(index):
+        return np.degrees(np.max(np.abs(values[f"Phi[{index}]"][steady] - values[f"Phi_s[{index}]"][steady])))
+
+    program = {2: (25.0, 200.0, np.pi / 2), 3: (15.0, 100.0, 0.0)}  # psi, theta: A (deg), T (s), phase
+    for index, (amplitude, period, _) in program.items():
+        assert lag(index) == pytest.approx(2.0 * tau ** 2 * (2.0 * np.pi / period) ** 2 * amplitude, rel=0.02)
+    psi_rate, theta_rate = (np.radians(a) * 2 * np.pi / T * np.cos(2 * np.pi * time / T + phase)
+                            for a, T, phase in program.values())
+    coupling = 2.0 * tau ** 2 * np.cos(np.radians(5.0)) * np.max(np.abs(psi_rate * theta_rate))
+    assert lag(1) == pytest.approx(np.degrees(coupling), rel=0.02)
 
 
 def test_gimbal_lock_stops_the_angle_law_cleanly_but_not_the_quaternion_law():

@@ -265,34 +265,71 @@ def test_V_c_is_not_exponential_without_feedforward(law):
 
 @pytest.mark.parametrize("law", SETS)
 def test_V_d_decays_as_exp_minus_2t_over_tau_under_the_full_law(law):
-    """Errata 2: with the controller's model exact, ω − ω_C decays as exp(−t/τ)."""
+    """Errata 2: with the controller's model exact, ω − ω_C decays as exp(−t/τ), so both
+    V_d (33) and its J-weighted form V_d_J (П.4), (П.7) decay as exp(−2t/τ)."""
     start = convert(START_PHI, EULER, law)
     plant = model.Plant(plant_parameters(law, start, [0.02, -0.03, 0.025]))
     controller = model.Controller(controller_parameters(law, **PROGRAM))
     sol = closed_loop_solution(plant, controller, 10.0)
     times = np.linspace(0.0, 10.0, 21)
-    V_d = np.array([law_at(plant, controller, t, sol.sol(t))["V_d"] for t in times])
-    np.testing.assert_allclose(V_d / V_d[0], np.exp(-2 * times / controller.tau), rtol=1e-8)
+    values = [law_at(plant, controller, t, sol.sol(t)) for t in times]
+    for name in ("V_d", "V_d_J"):
+        V_d = np.array([v[name] for v in values])
+        np.testing.assert_allclose(V_d / V_d[0], np.exp(-2 * times / controller.tau), rtol=1e-8)
 
 
-def test_quaternion_V_c_decreases_monotonically_under_the_full_law():
-    """From ω(0) = ω_C(0): V̇_C = −(1/τ)(Λ−Λ_S)ᵀ(I − ΛΛᵀ)(Λ−Λ_S) ≤ 0 (MODEL.md)."""
+def quaternion_run(tau, program, stop):
+    """The quaternion loop from 160° about e with ω(0) = ω_C(0), continuous, rtol 1e-12."""
     lam = np.array([np.cos(80 * DEG), *(np.sin(80 * DEG) * scenarios.E_AXIS)])
-    controller = model.Controller(controller_parameters(QUATERNION))
+    controller = model.Controller(controller_parameters(
+        QUATERNION, tau=tau, **(PROGRAM if program else {})))
     probe = model.Plant(plant_parameters(QUATERNION, lam, [0, 0, 0]))
     omega_c0 = law_at(probe, controller, 0.0, probe.x0)["omega_c"]
     plant = model.Plant(plant_parameters(QUATERNION, lam, omega_c0))
-    sol, h = closed_loop_solution(plant, controller, 40.0), 1e-3
-    times = np.linspace(0.0, 40.0, 401)
-    V_c = np.array([law_at(plant, controller, t, sol.sol(t))["V_c"] for t in times])
-    assert np.all(np.diff(V_c) < 0.0) and V_c[-1] < 0.01 * V_c[0]
-    target = controller.target.constant
-    for t in (1.0, 10.0, 30.0):
-        lam_t, error = sol.sol(t)[:4], sol.sol(t)[:4] - target
-        rate = -error @ (np.eye(4) - np.outer(lam_t, lam_t)) @ error / controller.tau
-        fd = (law_at(plant, controller, t + h, sol.sol(t + h))["V_c"]
-              - law_at(plant, controller, t - h, sol.sol(t - h))["V_c"]) / (2 * h)
-        np.testing.assert_allclose(fd, rate, rtol=1e-6)
+    return plant, controller, closed_loop_solution(plant, controller, stop)
+
+
+def quaternion_lyapunov_rate(plant, controller, t, x):
+    """V_C = |Λ − Λ_S|², its exact rate 2(Λ − Λ_S)ᵀ(Λ̇ − Λ̇_S) from the equations of motion,
+    and (Λ − Λ_S)ᵀΛ̇_S, with Λ_S of the shortest path."""
+    lam = x[:4]
+    target, target_rate, _, _ = controller.target(t)
+    if lam @ target < 0.0:
+        target, target_rate = -target, -target_rate
+    lam_dot = plant.rhs(t, x, model.closed_loop_torque(plant, controller, t, x))[:4]
+    error = lam - target
+    return error @ error, 2.0 * error @ (lam_dot - target_rate), error @ target_rate
+
+
+def test_quaternion_V_c_follows_the_logistic_law_for_a_constant_target():
+    """MODEL.md: V̇_C = −(V_C/τ)(1 − V_C/4) exactly, whose solution is the logistic
+    V_C = 4 r e^(−t/τ)/(1 + r e^(−t/τ)), r = V_C(0)/(4 − V_C(0)): monotone, not e^(−t/τ)."""
+    tau, stop = 5.0, 40.0
+    plant, controller, sol = quaternion_run(tau, program=False, stop=stop)
+    times = np.linspace(0.0, stop, 401)
+    V, rate, _ = np.array([quaternion_lyapunov_rate(plant, controller, t, sol.sol(t))
+                           for t in times]).T
+    law = -(V / tau) * (1.0 - V / 4.0)
+    assert np.max(np.abs(rate - law) / (V / tau)) < 1e-9
+    r = V[0] / (4.0 - V[0])
+    decay = r * np.exp(-times / tau)
+    np.testing.assert_allclose(V, 4.0 * decay / (1.0 + decay), rtol=1e-9)
+    assert np.all(np.diff(V) < 0.0) and V[-1] < 1e-3 * V[0]
+    # and it is not the exponential of the other laws
+    assert np.max(np.abs(V / V[0] - np.exp(-times / tau))) > 0.1
+
+
+def test_quaternion_V_c_with_a_program_target_need_not_decrease():
+    """With a program the rate gains −V_C (Λ − Λ_S)ᵀΛ̇_S (MODEL.md), of either sign: with
+    τ = 20 s and the 160° start, V_C grows for a while."""
+    tau, stop = 20.0, 60.0
+    plant, controller, sol = quaternion_run(tau, program=True, stop=stop)
+    values = np.array([quaternion_lyapunov_rate(plant, controller, t, sol.sol(t))
+                       for t in np.linspace(0.0, stop, 601)])
+    V, rate, drift = values.T
+    law = -(V / tau) * (1.0 - V / 4.0) - V * drift
+    assert np.max(np.abs(rate - law) / (V / tau)) < 1e-9
+    assert rate.max() > 1e-3
 
 
 def test_quaternion_law_takes_the_shortest_path():

@@ -454,10 +454,11 @@ class Controller:
                - self.J @ (omega - omega_c) / tau)  # (35) (45) (П.6)
         if self.compensate:
             M_c = M_c - self.orbit.gravity_torque(t, S, self.J)
-        error = p - p_s
+        error, rate_error = p - p_s, omega - omega_c
         return {"M_c": M_c, "omega_c": omega_c, "omega_c_dot": omega_c_dot,
                 "V_c": error @ error,  # (29) (39)
-                "V_d": 0.5 * (omega - omega_c) @ (omega - omega_c),  # (33)
+                "V_d": 0.5 * rate_error @ rate_error,  # (33)
+                "V_d_J": 0.5 * rate_error @ self.J @ rate_error,  # (П.4)
                 "Phi_s": phi_s}
 
 
