@@ -1,8 +1,9 @@
 """Figures of a closed-loop result, drawn with matplotlib's Agg backend into PNG files.
 
-A tracking run (controller.program = true) gets three figures like the paper's:
-  <scenario>-tracking.png    Φ against the program Φ_S for γ, ψ, θ (deg) — Fig. 4
-  <scenario>-transient.png   the same over the first TRANSIENT_SPAN seconds — Fig. 5
+A tracking run (controller.program = true) gets three figures, the first two analogues of
+the paper's Figs. 4–5 (which are not in its text; docs/MODEL.md lists our choices):
+  <scenario>-tracking.png    Φ against the program Φ_S for γ, ψ, θ (deg), cf. Fig. 4
+  <scenario>-transient.png   the same over the first TRANSIENT_SPAN seconds, cf. Fig. 5
   <scenario>-error.png       Φ − Φ_S per angle (deg, symmetric log scale) and the attitude
                              error angle (deg, log scale)
 A stabilisation run gets one:
@@ -29,9 +30,9 @@ def plot_result(result, folder, title=None):
     """Write the figures of `result` (a master.Result) into `folder`; returns their paths."""
     title = title or result.scenario
     if result.parameters.get("controller.program"):
-        figures = {"tracking": _tracking(result.values, title, None),
-                   "transient": _tracking(result.values, title + " — initial transient",
-                                          TRANSIENT_SPAN),
+        figures = {"tracking": _tracking(result.values, title + " — analogue of Fig. 4", None),
+                   "transient": _tracking(result.values, title + " — initial transient, "
+                                          "analogue of Fig. 5", TRANSIENT_SPAN),
                    "error": _tracking_error(result.values, title)}
         names = {key: f"{result.scenario}-{key}.png" for key in figures}
     else:

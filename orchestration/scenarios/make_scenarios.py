@@ -164,8 +164,12 @@ CATALOG = {
         description="The paper's experiment: Euler-angle program tracking with the "
                     "simplified law (no feed-forward), J = I, inertial frame.",
         shows="The appendix of the paper: the program Φ_S(t) is tracked from rest with the "
-              "simplified law (ω̇_C = 0), τ = 0.5 s. Fig. 4 (Φ against Φ_S) and Fig. 5 "
-              "(the initial transient) are redrawn from this run.",
+              "simplified law (ω̇_C = 0), τ = 0.5 s. This run gives analogues of Figs. 4–5 "
+              "(Φ against Φ_S, the initial transient), which are not in the paper's text; "
+              "the program, τ, J = I, the inertial frame and the zero start are the "
+              "paper's, the co-simulation with H = 0.01 s, the plant's RK4, the 400 s and "
+              "the 3 s of the transient figure are our choices (docs/MODEL.md). The "
+              "simplified law's steady lag is 2τ²Ω²A per angle: 0.0296° for θ, 0.0123° for ψ.",
         plant=PAPER_PLANT, controller=PAPER_CONTROLLER,
         step_size=0.01, stop_time=400.0, record_interval=5),
     "paper-tracking-full": dict(
@@ -200,7 +204,8 @@ CATALOG = {
     "problem2-quaternion": dict(
         description="Problem 2 with the quaternion law: the same 160° slew.",
         shows="The slew of problem2-rodrigues with the plant integrating the quaternion "
-              "and the decomposition law written for the quaternion.",
+              "and the decomposition law written for the quaternion (this project's "
+              "extension: the paper derives the angle and Rodrigues laws only).",
         plant={"parameterization": item("Quaternion"), **PROBLEM_PLANT,
                "Lambda_start": reals(*(math.cos(HALF_TURN),) + scaled(AXIS, math.sin(HALF_TURN)),
                                        note="(cos 80°, e·sin 80°), 160° about e")},
@@ -210,7 +215,8 @@ CATALOG = {
     "problem2-mrp": dict(
         description="Problem 2 with the modified Rodrigues parameters: the same 160° slew.",
         shows="The slew of problem2-rodrigues with the plant integrating the modified "
-              "Rodrigues parameters and the law written for them.",
+              "Rodrigues parameters and the law written for them (this project's "
+              "extension: the paper derives the angle and Rodrigues laws only).",
         plant={"parameterization": item("ModifiedRodrigues"), **PROBLEM_PLANT,
                "sigma_start": reals(*scaled(AXIS, math.tan(HALF_TURN / 2)),
                                       note="e·tan 40°, 160° about e")},
