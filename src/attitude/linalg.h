@@ -5,6 +5,16 @@
 
 #include <stdbool.h>
 
+/* M_PI is POSIX, not ISO C */
+#define PI 3.14159265358979323846
+
+/* A matrix passed read-only: before C23, ISO C does not convert double (*)[3]
+ * to const double (*)[3] by itself. */
+static inline const double (*mat3_const(double m[3][3]))[3]
+{
+    return (const double (*)[3])m;
+}
+
 static inline double vec3_dot(const double a[3], const double b[3])
 {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];

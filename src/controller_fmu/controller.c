@@ -27,7 +27,7 @@ fmu_status controller_start(void *data, double start_time, const fmu_instance *i
         return FMU_ERROR;
     }
     double inverse[3][3];
-    if (!valid_positive(instance, "tau", d->law.tau) || !valid_inertia(instance, d->law.inertia, inverse) ||
+    if (!valid_positive(instance, "tau", d->law.tau) || !valid_inertia(instance, mat3_const(d->law.inertia), inverse) ||
         !valid_positive(instance, "mu", d->mu) || !valid_positive(instance, "R", d->radius) ||
         !valid_singularity_limits(instance, d->gamma_max, d->q_norm_max)) {
         return FMU_ERROR;

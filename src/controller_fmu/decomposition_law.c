@@ -13,7 +13,7 @@ void decomposition_law(const attitude_parameterization *set, const law_parameter
     const double k = set->k, gain = 1.0 / (2.0 * law->tau);
     double s[3][3], s_omega0[3], omega_relative[3];
     set->dcm(p, s);
-    mat3_mul_vec(s, orbit->omega0, s_omega0);
+    mat3_mul_vec(mat3_const(s), orbit->omega0, s_omega0);
     for (int i = 0; i < 3; i++) omega_relative[i] = omega[i] - s_omega0[i];
 
     /* u = dp_S/dt - (p - p_S) / (2 tau) */
@@ -59,7 +59,7 @@ void decomposition_law(const attitude_parameterization *set, const law_parameter
     for (int i = 0; i < 3; i++) result->m_c[i] = gyroscopic[i] + j_acceleration[i];
     if (law->compensate_gravity_gradient) {
         double m_g[3];
-        gravity_gradient_torque(s, law->inertia, orbit->n, (reference_frame)orbit->reference_frame, time, m_g);
+        gravity_gradient_torque(mat3_const(s), law->inertia, orbit->n, (reference_frame)orbit->reference_frame, time, m_g);
         for (int i = 0; i < 3; i++) result->m_c[i] -= m_g[i];
     }
 }

@@ -13,7 +13,7 @@ void euler_program(const double base[3], const double amplitude[3], const double
         phi_dot[i] = 0.0;
         phi_ddot[i] = 0.0;
         if (amplitude[i] == 0.0) continue;
-        const double frequency = 2.0 * M_PI / period[i];
+        const double frequency = 2.0 * PI / period[i];
         const double angle = frequency * time + phase[i];
         phi[i] += amplitude[i] * sin(angle);
         phi_dot[i] = amplitude[i] * frequency * cos(angle);

@@ -59,8 +59,19 @@ extern const fmu_model_info FMU_MODEL_INFO;
 /* Opaque handle for logging from model code. */
 typedef struct fmu_instance fmu_instance;
 
+/* Compile-time checks of log formats. They are C99 formats on every platform
+ * (%zu, two-digit exponents): on Windows instance.c formats with MinGW's own
+ * printf (__USE_MINGW_ANSI_STDIO), so the checks are gnu_printf, not msvcrt's. */
+#if defined(__MINGW32__)
+#define FMU_PRINTF_FORMAT(FORMAT, ARGS) __attribute__((format(gnu_printf, FORMAT, ARGS)))
+#elif defined(__GNUC__)
+#define FMU_PRINTF_FORMAT(FORMAT, ARGS) __attribute__((format(printf, FORMAT, ARGS)))
+#else
+#define FMU_PRINTF_FORMAT(FORMAT, ARGS)
+#endif
+
 void fmu_log(const fmu_instance *instance, fmu_status status, const char *format, ...)
-    __attribute__((format(printf, 3, 4)));
+    FMU_PRINTF_FORMAT(3, 4);
 
 typedef struct {
     const fmu_model_info *info;

@@ -1,3 +1,7 @@
+/* Log messages are formatted here. On Windows with MinGW-w64 they use MinGW's
+ * C99 printf instead of msvcrt's, which knows no %zu and writes 1e-005 and 1.#QNAN. */
+#define __USE_MINGW_ANSI_STDIO 1
+
 #include "instance.h"
 
 #include <math.h>

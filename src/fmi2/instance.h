@@ -62,7 +62,7 @@ fmi2Status instance_update_outputs(fmu_instance *instance, const char *function)
 fmi2Status instance_status(fmu_instance *instance, fmu_status status);
 
 void instance_log(const fmu_instance *instance, fmi2Status status, const char *format, ...)
-    __attribute__((format(printf, 3, 4)));
+    FMU_PRINTF_FORMAT(3, 4);
 
 const char *instance_state_name(instance_state state);
 

@@ -22,13 +22,13 @@ static void plant_rhs(double time, const double x[], double x_dot[], const void 
     const double *omega = &x[set->size];
     double s[3][3], s_omega0[3], omega_relative[3];
     set->dcm(x, s);
-    mat3_mul_vec(s, d->omega0, s_omega0);
+    mat3_mul_vec(mat3_const(s), d->omega0, s_omega0);
     for (int i = 0; i < 3; i++) omega_relative[i] = omega[i] - s_omega0[i];
     attitude_rate(set, x, omega_relative, x_dot);
 
     double torque[3] = {0.0, 0.0, 0.0}, gyroscopic[3];
     if (d->gravity_gradient) {
-        gravity_gradient_torque(s, d->inertia, d->n, (reference_frame)d->reference_frame, time, torque);
+        gravity_gradient_torque(mat3_const(s), d->inertia, d->n, (reference_frame)d->reference_frame, time, torque);
     }
     gyroscopic_torque(d->inertia, omega, gyroscopic);
     for (int i = 0; i < 3; i++) torque[i] += d->m_c[i] - gyroscopic[i];
@@ -48,7 +48,7 @@ fmu_status plant_start(void *data, double start_time, const fmu_instance *instan
         fmu_log(instance, FMU_ERROR, "referenceFrame = %d is not 1 (orbital) or 2 (inertial)", d->reference_frame);
         return FMU_ERROR;
     }
-    if (!valid_inertia(instance, d->inertia, d->inertia_inverse) || !valid_positive(instance, "mu", d->mu) ||
+    if (!valid_inertia(instance, mat3_const(d->inertia), d->inertia_inverse) || !valid_positive(instance, "mu", d->mu) ||
         !valid_positive(instance, "R", d->radius) || !valid_positive(instance, "internalStep", d->internal_step) ||
         !valid_singularity_limits(instance, d->gamma_max, d->q_norm_max)) {
         return FMU_ERROR;
@@ -102,7 +102,8 @@ fmu_status plant_outputs(void *data, double time, const fmu_instance *instance)
     if (d->gravity_gradient) {
         double s[3][3];
         set->dcm(d->attitude, s);
-        gravity_gradient_torque(s, d->inertia, d->n, (reference_frame)d->reference_frame, time, d->m_g);
+        gravity_gradient_torque(mat3_const(s), mat3_const(d->inertia), d->n, (reference_frame)d->reference_frame,
+                                time, d->m_g);
     }
     return FMU_OK;
 }

@@ -36,7 +36,7 @@ bool valid_positive(const fmu_instance *instance, const char *name, double value
 
 bool valid_singularity_limits(const fmu_instance *instance, double gamma_max, double q_norm_max)
 {
-    if (!(gamma_max > 0.0 && gamma_max < M_PI / 2)) {
+    if (!(gamma_max > 0.0 && gamma_max < PI / 2)) {
         fmu_log(instance, FMU_ERROR, "gammaMax = %g rad must lie in (0, pi/2)", gamma_max);
         return false;
     }
