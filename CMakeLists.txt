@@ -6,6 +6,8 @@ set(FMI2_HEADERS_DIR "" CACHE PATH "folder holding fmi2Functions.h (default: the
 set(FMU_OUTPUT_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fmus" CACHE PATH "where the built .fmu files are written")
 option(ATTITUDE_SANITIZE "build with -fsanitize=address,undefined" OFF)
 option(ATTITUDE_TESTS "build the C test harnesses (tests/c)" OFF)
+# the win64 cross build of cmake/win64_binaries.cmake: the FMU shared libraries, no FMUs
+option(ATTITUDE_FMU_BINARIES_ONLY "build only the FMU shared libraries, not the FMUs" OFF)
 
 if(NOT FMI2_HEADERS_DIR)
     find_package(Python3 COMPONENTS Interpreter REQUIRED)
@@ -93,6 +95,9 @@ function(add_fmu NAME)
     target_include_directories(${NAME} PRIVATE ${model_dirs} ${generated} ${FMI2_HEADERS_DIR})
     target_link_libraries(${NAME} PRIVATE attitude)
     set_target_properties(${NAME} PROPERTIES PREFIX "" OUTPUT_NAME ${NAME})
+    if(ATTITUDE_FMU_BINARIES_ONLY)
+        return()
+    endif()
 
     add_executable(${NAME}_model_description
         ${SRC}/fmi2/model_description.c ${SRC}/fmi2/units.c ${SRC}/fmi2/log_categories.c
@@ -117,6 +122,13 @@ function(add_fmu NAME)
     set(staging_integer ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmu-integer-enumerations)
     set(fmu ${FMU_OUTPUT_DIR}/${NAME}.fmu)
     set(fmu_integer ${FMU_OUTPUT_DIR}/integer-enumerations/${NAME}.fmu)
+    set(win64_dll "")
+    set(copy_win64_dll "")
+    if(TARGET win64_binaries)
+        set(win64_dll ${WIN64_BINARY_DIR}/${NAME}.dll)
+        set(copy_win64_dll COMMAND ${CMAKE_COMMAND} -E make_directory ${staging}/binaries/win64
+                           COMMAND ${CMAKE_COMMAND} -E copy ${win64_dll} ${staging}/binaries/win64/)
+    endif()
     add_custom_command(
         OUTPUT ${fmu} ${fmu_integer}
         COMMAND ${CMAKE_COMMAND} -E rm -rf ${staging} ${staging_integer}
@@ -124,6 +136,7 @@ function(add_fmu NAME)
                 ${FMU_OUTPUT_DIR}/integer-enumerations
         COMMAND $<TARGET_FILE:${NAME}_model_description> ${staging}/modelDescription.xml ${source_names}
         COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}> ${staging}/binaries/${FMI_PLATFORM}/
+        ${copy_win64_dll}
         COMMAND ${CMAKE_COMMAND} -E copy ${fmu_sources} ${fmu_headers} ${staging}/sources/
         COMMAND ${CMAKE_COMMAND} -E chdir ${staging}
                 ${CMAKE_COMMAND} -E tar cf ${fmu} --format=zip modelDescription.xml binaries sources
@@ -132,13 +145,21 @@ function(add_fmu NAME)
                 ${staging_integer}/modelDescription.xml ${source_names}
         COMMAND ${CMAKE_COMMAND} -E chdir ${staging_integer}
                 ${CMAKE_COMMAND} -E tar cf ${fmu_integer} --format=zip modelDescription.xml binaries sources
-        DEPENDS ${NAME} ${NAME}_model_description ${fmu_sources} ${fmu_headers}
+        DEPENDS ${NAME} ${NAME}_model_description ${fmu_sources} ${fmu_headers} ${win64_dll}
         COMMENT "Packing ${fmu} and ${fmu_integer}"
         VERBATIM)
     add_custom_target(${NAME}_fmu ALL DEPENDS ${fmu} ${fmu_integer})
+    if(TARGET win64_binaries)
+        add_dependencies(${NAME}_fmu win64_binaries)
+    endif()
     install(FILES ${fmu} DESTINATION orchestration/_fmus)
     install(FILES ${fmu_integer} DESTINATION orchestration/_fmus/integer-enumerations)
 endfunction()
+
+set(ATTITUDE_FMU_NAMES SpacecraftPlant AttitudeController AttitudeLoop)
+if(NOT ATTITUDE_FMU_BINARIES_ONLY)
+    include(cmake/win64_binaries.cmake)
+endif()
 
 # the models' sources without their FMU's FMU_MODEL, shared by their FMUs and the loop
 set(PLANT_SOURCES ${SRC}/plant_fmu/plant.c)
@@ -154,6 +175,6 @@ add_fmu(AttitudeController TABLE ${SRC}/controller_fmu/controller_variables.c
 add_fmu(AttitudeLoop TABLE ${SRC}/loop_fmu/loop_variables.c
         SOURCES ${PLANT_SOURCES} ${CONTROLLER_SOURCES} ${SRC}/loop_fmu/loop.c)
 
-if(ATTITUDE_TESTS)
+if(ATTITUDE_TESTS AND NOT ATTITUDE_FMU_BINARIES_ONLY)
     add_subdirectory(tests/c)
 endif()
