@@ -35,12 +35,15 @@ void attitude_convert(const attitude_parameterization *from, const double p_in[]
     to->from_quaternion(lambda, p_out);
 }
 
+/* 2 atan2(|v|, |s|) of conj(a) b = (s, v): well conditioned at every angle,
+ * where 2 acos(s / |a||b|) turns the last bit of s into 1e-12 rad near 0. */
 double quaternion_angle_between(const double a[4], const double b[4])
 {
-    const double dot = fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
-    const double norms = sqrt((a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3]) *
-                              (b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3]));
-    return 2.0 * acos(fmin(1.0, dot / norms));
+    const double scalar = a[0] * b[0] + vec3_dot(&a[1], &b[1]);
+    double vector[3];
+    vec3_cross(&a[1], &b[1], vector);
+    for (int i = 0; i < 3; i++) vector[i] = a[0] * b[i + 1] - b[0] * a[i + 1] - vector[i];
+    return 2.0 * atan2(sqrt(vec3_dot(vector, vector)), fabs(scalar));
 }
 
 void quaternion_multiply(const double a[4], const double b[4], double out[4])
