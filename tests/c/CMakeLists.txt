@@ -17,7 +17,7 @@ find_package(Threads REQUIRED)
 set(PLANT_FMU_FOLDER ${CMAKE_BINARY_DIR}/SpacecraftPlant/fmu)
 set(CONTROLLER_FMU_FOLDER ${CMAKE_BINARY_DIR}/AttitudeController/fmu)
 
-add_library(fmu_harness STATIC fmu_loader.c scenario.c)
+add_library(fmu_harness STATIC fmu_loader.c shared_library.c scenario.c)
 target_include_directories(fmu_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${FMI2_HEADERS_DIR})
 target_link_libraries(fmu_harness PUBLIC ${CMAKE_DL_LIBS} m)
 # a harness needs the staged FMU folders complete

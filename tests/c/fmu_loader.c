@@ -1,11 +1,13 @@
 #include "fmu_loader.h"
 
-#include <dlfcn.h>
-#include <limits.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "shared_library.h"
+
+enum { PATH_CAPACITY = 4096 };
 
 static char *read_file(const char *path)
 {
@@ -85,7 +87,7 @@ static bool parse_description(fmu_lib *lib, const char *xml)
 bool fmu_load(fmu_lib *lib, const char *folder)
 {
     memset(lib, 0, sizeof *lib);
-    char path[PATH_MAX];
+    char path[PATH_CAPACITY];
     snprintf(path, sizeof path, "%s/modelDescription.xml", folder);
     char *xml = read_file(path);
     if (!xml) {
@@ -98,17 +100,18 @@ bool fmu_load(fmu_lib *lib, const char *folder)
         fprintf(stderr, "fmu_load: cannot parse %s\n", path);
         return false;
     }
-    char absolute[PATH_MAX];
-    if (!realpath(folder, absolute)) snprintf(absolute, sizeof absolute, "%s", folder);
-    snprintf(lib->resource_uri, sizeof lib->resource_uri, "file://%s/resources", absolute);
-    snprintf(path, sizeof path, "%s/binaries/linux64/%s.so", folder, lib->identifier);
-    lib->handle = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    char uri[PATH_MAX_URI - sizeof "/resources"];
+    if (!folder_uri(folder, uri, sizeof uri)) snprintf(uri, sizeof uri, "file://%s", folder);
+    snprintf(lib->resource_uri, sizeof lib->resource_uri, "%s/resources", uri);
+    snprintf(path, sizeof path, "%s/binaries/" FMU_PLATFORM "/%s" FMU_LIBRARY_SUFFIX, folder, lib->identifier);
+    char error[1024];
+    lib->handle = library_open(path, error, sizeof error);
     if (!lib->handle) {
-        fprintf(stderr, "fmu_load: %s\n", dlerror());
+        fprintf(stderr, "fmu_load: %s\n", error);
         return false;
     }
 #define FMU_RESOLVE(NAME)                                                            \
-    *(void **)&lib->NAME = dlsym(lib->handle, "fmi2" #NAME);                         \
+    *(void **)&lib->NAME = library_symbol(lib->handle, "fmi2" #NAME);                \
     if (!lib->NAME) {                                                                \
         fprintf(stderr, "fmu_load: %s has no fmi2" #NAME "\n", path);                \
         fmu_unload(lib);                                                             \
@@ -121,7 +124,7 @@ bool fmu_load(fmu_lib *lib, const char *folder)
 
 void fmu_unload(fmu_lib *lib)
 {
-    if (lib->handle && !getenv("FMU_LOADER_NO_DLCLOSE")) dlclose(lib->handle);
+    if (lib->handle && !getenv("FMU_LOADER_NO_DLCLOSE")) library_close(lib->handle);
     lib->handle = NULL;
 }
 

@@ -1,8 +1,9 @@
 /* A minimal FMI 2.0 co-simulation importer for the C harnesses of the
  * robustness suite (docs/ROBUSTNESS.md): reads an unpacked FMU folder's
- * modelDescription.xml (GUID, model identifier, variables), dlopens its
- * binaries/linux64/<modelIdentifier>.so with RTLD_LOCAL and resolves every
- * FMI 2.0 co-simulation function. No part of the FMU's own sources is used. */
+ * modelDescription.xml (GUID, model identifier, variables), loads its
+ * binaries/<platform>/<modelIdentifier> library (shared_library.h: dlopen with
+ * RTLD_LOCAL, or LoadLibrary on Windows) and resolves every FMI 2.0
+ * co-simulation function. No part of the FMU's own sources is used. */
 #ifndef FMU_LOADER_H
 #define FMU_LOADER_H
 
