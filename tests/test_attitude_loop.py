@@ -2,7 +2,7 @@
 master. Inside its step the loop FMU makes the master's Gauss–Seidel exchange every
 loopStep, so with loopStep = H it does the arithmetic of orchestration.simulate at H.
 
-- fmpy validates it, and its sources/ alone compile into a working binary again.
+- fmpy validates it (its sources/ compile alone: tests/test_platforms.py).
 - problem1-euler, problem2-quaternion and paper-tracking (50 s): the loop FMU run by
   fmpy.simulate_fmu at step H with loopStep = H matches the two-FMU run at H to 1e-12 rad.
 - A communication step of 10 H with loopStep = H gives the same attitude at the common
@@ -11,8 +11,6 @@ loopStep, so with loopStep = H it does the arithmetic of orchestration.simulate 
   fmi2Discard, at the communication point where the master stops, with the state kept.
 """
 import ctypes
-import shutil
-import subprocess
 from ctypes import byref
 
 import fmpy
@@ -86,23 +84,6 @@ def largest_difference(loop, reference):
 
 def test_fmpy_validate_finds_no_problem():
     assert validate_fmu(str(fmu_path(LOOP))) == []
-
-
-def test_the_sources_compile_into_the_fmu_again(tmp_path):
-    compiler = shutil.which("cc")
-    if compiler is None:
-        pytest.skip("no C compiler")
-    folder = tmp_path / "fmu" / "sources"
-    fmpy.extract(str(fmu_path(LOOP)), unzipdir=str(tmp_path / "fmu"))
-    [configuration] = fmpy.read_model_description(str(fmu_path(LOOP))).buildConfigurations
-    [source_files] = configuration.sourceFileSets
-    binary = tmp_path / "AttitudeLoop.so"
-    subprocess.run([compiler, "-shared", "-fPIC", "-std=gnu11", "-O2", "-fvisibility=hidden", "-I", folder,
-                    *[str(folder / name) for name in source_files.sourceFiles],
-                    "-lm", "-o", str(binary)], check=True)
-    library = ctypes.CDLL(str(binary))
-    library.fmi2GetVersion.restype = ctypes.c_char_p
-    assert library.fmi2GetVersion() == b"2.0"
 
 
 @pytest.mark.parametrize("name", SCENARIOS)
