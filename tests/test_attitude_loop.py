@@ -10,7 +10,6 @@ loopStep, so with loopStep = H it does the arithmetic of orchestration.simulate 
 - gimbal-lock-euler: the controller's discard comes out of the loop's fmi2DoStep as
   fmi2Discard, at the communication point where the master stops, with the state kept.
 """
-import ctypes
 from ctypes import byref
 
 import fmpy
