@@ -23,6 +23,16 @@ endif()
 if(NOT EXISTS "${FMI2_HEADERS_DIR}/fmi2Functions.h")
     message(FATAL_ERROR "no fmi2Functions.h in FMI2_HEADERS_DIR = ${FMI2_HEADERS_DIR}")
 endif()
+# the FMUs' icons are drawn with matplotlib (scripts/draw_icon.py)
+if(NOT ATTITUDE_FMU_BINARIES_ONLY)
+    find_package(Python3 COMPONENTS Interpreter REQUIRED)
+    execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import matplotlib"
+                    RESULT_VARIABLE matplotlib_missing OUTPUT_QUIET ERROR_QUIET)
+    if(matplotlib_missing)
+        message(FATAL_ERROR "matplotlib is not installed for ${Python3_EXECUTABLE}: pip install matplotlib "
+                            "(it draws the FMUs' model.png)")
+    endif()
+endif()
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_EXTENSIONS ON)
@@ -61,14 +71,15 @@ target_link_libraries(attitude PUBLIC m)
 add_library(fmi2_layer OBJECT ${FMI2_LAYER_SOURCES})
 target_include_directories(fmi2_layer PUBLIC ${SRC}/fmi2 ${FMI2_HEADERS_DIR})
 
-# add_fmu(NAME TABLE <file> SOURCES <file>...): the FMU NAME from the model
-# sources SOURCES and TABLE, the source of the variable table FMU_MODEL_INFO
-# (the only model source the modelDescription.xml generator links). The
+# add_fmu(NAME TABLE <file> SOURCES <file>... DOCUMENTATION <file>...): the FMU
+# NAME from the model sources SOURCES and TABLE, the source of the variable table
+# FMU_MODEL_INFO (the only model source the generators of modelDescription.xml and
+# documentation/index.html link; DOCUMENTATION are the page's XHTML fragments). The
 # folders of these files are the model's include folders; their headers go
 # into the FMU's sources/ with the sources. The GUID is a hash of the table
 # and those headers, so any change of interface changes it.
 function(add_fmu NAME)
-    cmake_parse_arguments(PARSE_ARGV 1 FMU "" "TABLE" "SOURCES")
+    cmake_parse_arguments(PARSE_ARGV 1 FMU "" "TABLE" "SOURCES;DOCUMENTATION")
     set(model_sources ${FMU_SOURCES} ${FMU_TABLE})
     set(model_dirs "")
     foreach(file ${model_sources})
@@ -100,14 +111,19 @@ function(add_fmu NAME)
     endif()
 
     add_executable(${NAME}_model_description
-        ${SRC}/fmi2/model_description.c ${SRC}/fmi2/units.c ${SRC}/fmi2/log_categories.c
+        ${SRC}/fmi2/model_description.c ${SRC}/fmi2/units.c ${SRC}/fmi2/log_categories.c ${SRC}/fmi2/xml_text.c
         ${FMU_TABLE} ${SRC}/spacecraft/enumerations.c)
     target_include_directories(${NAME}_model_description PRIVATE ${model_dirs} ${generated} ${COMMON_INCLUDES})
+    add_executable(${NAME}_model_documentation
+        ${SRC}/fmi2/model_documentation.c ${SRC}/fmi2/units.c ${SRC}/fmi2/xml_text.c
+        ${FMU_TABLE} ${SRC}/spacecraft/enumerations.c)
+    target_include_directories(${NAME}_model_documentation PRIVATE ${model_dirs} ${generated} ${COMMON_INCLUDES})
+    target_link_libraries(${NAME}_model_documentation PRIVATE m)
 
     # sources/ of the FMU: everything needed to compile the binary again
     set(fmu_sources ${model_sources} ${ATTITUDE_SOURCES} ${FMI2_LAYER_SOURCES})
     file(GLOB common_headers CONFIGURE_DEPENDS ${SRC}/fmi2/*.h ${SRC}/attitude/*.h ${SRC}/spacecraft/*.h)
-    list(REMOVE_ITEM common_headers ${SRC}/fmi2/units.h)
+    list(REMOVE_ITEM common_headers ${SRC}/fmi2/units.h ${SRC}/fmi2/xml_text.h)
     set(fmu_headers ${model_headers} ${common_headers} ${generated}/model_guid.h
         ${FMI2_HEADERS_DIR}/fmi2Functions.h ${FMI2_HEADERS_DIR}/fmi2FunctionTypes.h
         ${FMI2_HEADERS_DIR}/fmi2TypesPlatform.h)
@@ -124,7 +140,9 @@ function(add_fmu NAME)
     set(fmu_integer ${FMU_OUTPUT_DIR}/integer-enumerations/${NAME}.fmu)
     set(win64_dll "")
     set(copy_win64_dll "")
+    set(platforms ${FMI_PLATFORM})
     if(TARGET win64_binaries)
+        string(APPEND platforms " win64")
         set(win64_dll ${WIN64_BINARY_DIR}/${NAME}.dll)
         set(copy_win64_dll COMMAND ${CMAKE_COMMAND} -E make_directory ${staging}/binaries/win64
                            COMMAND ${CMAKE_COMMAND} -E copy ${win64_dll} ${staging}/binaries/win64/)
@@ -138,14 +156,23 @@ function(add_fmu NAME)
         COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}> ${staging}/binaries/${FMI_PLATFORM}/
         ${copy_win64_dll}
         COMMAND ${CMAKE_COMMAND} -E copy ${fmu_sources} ${fmu_headers} ${staging}/sources/
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${staging}/documentation
+        COMMAND $<TARGET_FILE:${NAME}_model_documentation> ${staging}/documentation/index.html ${platforms}
+                README.md ${FMU_DOCUMENTATION}
+        COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/README.md ${staging}/documentation/
+        COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/draw_icon.py ${NAME} ${staging}/model.png
         COMMAND ${CMAKE_COMMAND} -E chdir ${staging}
-                ${CMAKE_COMMAND} -E tar cf ${fmu} --format=zip modelDescription.xml binaries sources
+                ${CMAKE_COMMAND} -E tar cf ${fmu} --format=zip modelDescription.xml model.png binaries documentation
+                sources
         COMMAND ${CMAKE_COMMAND} -E copy_directory ${staging} ${staging_integer}
         COMMAND $<TARGET_FILE:${NAME}_model_description> --integer-enumerations
                 ${staging_integer}/modelDescription.xml ${source_names}
         COMMAND ${CMAKE_COMMAND} -E chdir ${staging_integer}
-                ${CMAKE_COMMAND} -E tar cf ${fmu_integer} --format=zip modelDescription.xml binaries sources
-        DEPENDS ${NAME} ${NAME}_model_description ${fmu_sources} ${fmu_headers} ${win64_dll}
+                ${CMAKE_COMMAND} -E tar cf ${fmu_integer} --format=zip modelDescription.xml model.png binaries
+                documentation sources
+        DEPENDS ${NAME} ${NAME}_model_description ${NAME}_model_documentation ${fmu_sources} ${fmu_headers}
+                ${win64_dll} ${FMU_DOCUMENTATION} ${CMAKE_CURRENT_SOURCE_DIR}/README.md
+                ${CMAKE_CURRENT_SOURCE_DIR}/scripts/draw_icon.py
         COMMENT "Packing ${fmu} and ${fmu_integer}"
         VERBATIM)
     add_custom_target(${NAME}_fmu ALL DEPENDS ${fmu} ${fmu_integer})
@@ -167,13 +194,23 @@ set(CONTROLLER_SOURCES
     ${SRC}/controller_fmu/controller.c ${SRC}/controller_fmu/decomposition_law.c
     ${SRC}/controller_fmu/target_program.c)
 
+# the text of each FMU's documentation/index.html around its generated variable tables
+set(PLANT_DOCUMENTATION ${SRC}/plant_fmu/documentation.html)
+set(CONTROLLER_DOCUMENTATION ${SRC}/controller_fmu/documentation.html)
+set(SINGULARITIES_DOCUMENTATION ${SRC}/spacecraft/documentation_singularities.html)
+set(CONNECTING_DOCUMENTATION ${SRC}/spacecraft/documentation_connecting.html)
+
 add_fmu(SpacecraftPlant TABLE ${SRC}/plant_fmu/plant_variables.c
-        SOURCES ${PLANT_SOURCES} ${SRC}/plant_fmu/plant_fmu.c)
+        SOURCES ${PLANT_SOURCES} ${SRC}/plant_fmu/plant_fmu.c
+        DOCUMENTATION ${PLANT_DOCUMENTATION} ${SINGULARITIES_DOCUMENTATION} ${CONNECTING_DOCUMENTATION})
 add_fmu(AttitudeController TABLE ${SRC}/controller_fmu/controller_variables.c
-        SOURCES ${CONTROLLER_SOURCES} ${SRC}/controller_fmu/controller_fmu.c)
+        SOURCES ${CONTROLLER_SOURCES} ${SRC}/controller_fmu/controller_fmu.c
+        DOCUMENTATION ${CONTROLLER_DOCUMENTATION} ${SINGULARITIES_DOCUMENTATION} ${CONNECTING_DOCUMENTATION})
 # the closed loop of both as one FMU
 add_fmu(AttitudeLoop TABLE ${SRC}/loop_fmu/loop_variables.c
-        SOURCES ${PLANT_SOURCES} ${CONTROLLER_SOURCES} ${SRC}/loop_fmu/loop.c)
+        SOURCES ${PLANT_SOURCES} ${CONTROLLER_SOURCES} ${SRC}/loop_fmu/loop.c
+        DOCUMENTATION ${SRC}/loop_fmu/documentation.html ${PLANT_DOCUMENTATION} ${CONTROLLER_DOCUMENTATION}
+                      ${SINGULARITIES_DOCUMENTATION})
 
 if(ATTITUDE_TESTS AND NOT ATTITUDE_FMU_BINARIES_ONLY)
     add_subdirectory(tests/c)

@@ -18,19 +18,7 @@
 #include "fmu_model.h"
 #include "log_categories.h"
 #include "units.h"
-
-static void write_escaped(FILE *out, const char *text)
-{
-    for (; *text; text++) {
-        switch (*text) {
-        case '&': fputs("&amp;", out); break;
-        case '<': fputs("&lt;", out); break;
-        case '>': fputs("&gt;", out); break;
-        case '"': fputs("&quot;", out); break;
-        default: fputc(*text, out);
-        }
-    }
-}
+#include "xml_text.h"
 
 static void attribute(FILE *out, const char *name, const char *value)
 {
