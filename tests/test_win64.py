@@ -153,7 +153,7 @@ def test_the_checks_pass_on_win64_with_the_linux64_messages(linux64_results, win
 
 def test_the_drivers_closed_loop_is_the_project_masters(linux64_results):
     """The driver couples the FMUs as orchestration.master does (Gauss-Seidel, same record
-    interval), so that what is compared across platforms is the project's co-simulation."""
+    interval): what is compared across platforms is the project's co-simulation, bit for bit."""
     with Master(load_scenario("problem1-euler")) as master:
         reference = master.run().values
     header, driver = read_csv(linux64_results / "problem1-euler-closed-loop.csv")
@@ -162,7 +162,7 @@ def test_the_drivers_closed_loop_is_the_project_masters(linux64_results):
     for column, qualified in enumerate(header[1:], start=1):
         name = qualified.split(".", 1)[1]
         if name in reference.dtype.names:
-            assert np.max(np.abs(driver[:, column] - reference[name])) <= 1e-12, name
+            assert np.array_equal(driver[:, column], reference[name]), name  # the same calls, the same bits
             compared += 1
     assert compared >= 19
 

@@ -223,39 +223,62 @@ static long step_count(const scenario_file *s)
     return lround(s->stop_time / s->step);
 }
 
-static void run_closed_loop(const fmu_set *fmus, const scenario_file *s, const char *out_dir, const char *scenario)
+/* The prescribed torque of the open-loop run, N.m: small, smooth, about every axis. */
+static void prescribed_torque(double t, double m[3])
+{
+    m[0] = 2e-3 * sin(0.05 * t);
+    m[1] = -1e-3 * cos(0.03 * t);
+    m[2] = 1.5e-3 * sin(0.02 * t + 0.5);
+}
+
+/* Plant and controller, the controller fed the plant's outputs at each communication
+ * point. closed: the controller's M_c drives the plant (the project's Gauss-Seidel
+ * loop); otherwise each FMU runs alone: the plant gets the prescribed torque, the
+ * controller's is recorded only, for at most 2000 steps (the attitude drifts, and a
+ * law with a singularity would meet it). */
+static void run_plant_and_controller(const fmu_set *fmus, const scenario_file *s, const char *out_dir,
+                                     const char *scenario, bool closed)
 {
     log_sink sink = {.echo = true};
     const fmi2CallbackFunctions callbacks = log_sink_callbacks(&sink);
     const fmu_lib *plant = &fmus->plant, *controller = &fmus->controller;
     fmi2Component p = start(plant, "plant", &callbacks, s, "plant", NULL);
     fmi2Component c = start(controller, "controller", &callbacks, s, "controller", NULL);
-    FILE *out = open_output(out_dir, scenario, "closed-loop");
+    FILE *out = open_output(out_dir, scenario, closed ? "closed-loop" : "open-loop");
     if (!p || !c || !out) {
-        EXPECT_TRUE(false, "closed loop: instantiate and open the CSV");
+        EXPECT_TRUE(false, "instantiate plant and controller and open the CSV");
         return;
     }
+    const fmi2ValueReference m_c[3] = {fmu_vr(plant, "M_c[1]"), fmu_vr(plant, "M_c[2]"), fmu_vr(plant, "M_c[3]")};
     connections measured, torque;
     connect_by_name(&measured, plant, controller);
     connect_by_name(&torque, controller, plant);
-    EXPECT_AT_MOST(transfer(&measured, plant, p, controller, c), fmi2Warning, "initial exchange");
-    EXPECT_AT_MOST(transfer(&torque, controller, c, plant, p), fmi2Warning, "initial exchange");
-    EXPECT_AT_MOST(plant->ExitInitializationMode(p), fmi2OK, "plant exit");
-    EXPECT_AT_MOST(controller->ExitInitializationMode(c), fmi2OK, "controller exit");
     recorder recorders[2];
     recorder_init(&recorders[0], plant, p, "plant.");
     recorder_init(&recorders[1], controller, c, "controller.");
-    write_header(out, recorders, 2);
-    const long n = step_count(s);
-    for (long k = 0; k < n && harness_failures == 0; k++) {
+    const long n = closed || step_count(s) < 2000 ? step_count(s) : 2000;
+    /* k = 0 is the exchange of initialization mode, then one per communication point */
+    for (long k = 0; k <= n && harness_failures == 0; k++) {
         const double t = (double)k * s->step;
+        if (!closed) {
+            double prescribed[3];
+            prescribed_torque(t, prescribed);
+            EXPECT_AT_MOST(plant->SetReal(p, m_c, 3, prescribed), fmi2OK, "prescribed torque");
+        }
         EXPECT_AT_MOST(transfer(&measured, plant, p, controller, c), fmi2Warning, "plant -> controller");
-        EXPECT_AT_MOST(transfer(&torque, controller, c, plant, p), fmi2Warning, "controller -> plant");
-        if (k % s->record_interval == 0) EXPECT_AT_MOST(write_row(out, t, recorders, 2), fmi2Warning, "record");
+        if (closed) EXPECT_AT_MOST(transfer(&torque, controller, c, plant, p), fmi2Warning, "controller -> plant");
+        if (k == 0) {
+            EXPECT_AT_MOST(plant->ExitInitializationMode(p), fmi2OK, "plant exit");
+            EXPECT_AT_MOST(controller->ExitInitializationMode(c), fmi2OK, "controller exit");
+            write_header(out, recorders, 2);
+        }
+        if (k % s->record_interval == 0 || k == n) {
+            EXPECT_AT_MOST(write_row(out, t, recorders, 2), fmi2Warning, "record");
+        }
+        if (k == n) break;
         EXPECT_AT_MOST(plant->DoStep(p, t, s->step, fmi2True), fmi2OK, "plant doStep");
         EXPECT_AT_MOST(controller->DoStep(c, t, s->step, fmi2True), fmi2OK, "controller doStep");
     }
-    EXPECT_AT_MOST(write_row(out, (double)n * s->step, recorders, 2), fmi2Warning, "record");
     fclose(out);
     plant->Terminate(p);
     controller->Terminate(c);
@@ -295,58 +318,6 @@ static void run_loop_fmu(const fmu_set *fmus, const scenario_file *s, const char
     loop->FreeInstance(l);
 }
 
-/* The prescribed torque of the open-loop run, N.m: small, smooth, about every axis. */
-static void prescribed_torque(double t, double m[3])
-{
-    m[0] = 2e-3 * sin(0.05 * t);
-    m[1] = -1e-3 * cos(0.03 * t);
-    m[2] = 1.5e-3 * sin(0.02 * t + 0.5);
-}
-
-static void run_open_loop(const fmu_set *fmus, const scenario_file *s, const char *out_dir, const char *scenario)
-{
-    log_sink sink = {.echo = true};
-    const fmi2CallbackFunctions callbacks = log_sink_callbacks(&sink);
-    const fmu_lib *plant = &fmus->plant, *controller = &fmus->controller;
-    fmi2Component p = start(plant, "plant", &callbacks, s, "plant", NULL);
-    fmi2Component c = start(controller, "controller", &callbacks, s, "controller", NULL);
-    FILE *out = open_output(out_dir, scenario, "open-loop");
-    if (!p || !c || !out) {
-        EXPECT_TRUE(false, "open loop: instantiate and open the CSV");
-        return;
-    }
-    const fmi2ValueReference m_c[3] = {fmu_vr(plant, "M_c[1]"), fmu_vr(plant, "M_c[2]"), fmu_vr(plant, "M_c[3]")};
-    connections measured;
-    connect_by_name(&measured, plant, controller);
-    double torque[3];
-    prescribed_torque(0.0, torque);
-    EXPECT_AT_MOST(plant->SetReal(p, m_c, 3, torque), fmi2OK, "torque");
-    EXPECT_AT_MOST(transfer(&measured, plant, p, controller, c), fmi2Warning, "initial exchange");
-    EXPECT_AT_MOST(plant->ExitInitializationMode(p), fmi2OK, "plant exit");
-    EXPECT_AT_MOST(controller->ExitInitializationMode(c), fmi2OK, "controller exit");
-    recorder recorders[2];
-    recorder_init(&recorders[0], plant, p, "plant.");
-    recorder_init(&recorders[1], controller, c, "controller.");
-    write_header(out, recorders, 2);
-    /* a shorter run: the attitude drifts, and laws with a singularity would meet it */
-    const long n = step_count(s) < 2000 ? step_count(s) : 2000;
-    for (long k = 0; k < n && harness_failures == 0; k++) {
-        const double t = (double)k * s->step;
-        prescribed_torque(t, torque);
-        EXPECT_AT_MOST(plant->SetReal(p, m_c, 3, torque), fmi2OK, "torque");
-        EXPECT_AT_MOST(transfer(&measured, plant, p, controller, c), fmi2Warning, "plant -> controller");
-        if (k % s->record_interval == 0) EXPECT_AT_MOST(write_row(out, t, recorders, 2), fmi2Warning, "record");
-        EXPECT_AT_MOST(plant->DoStep(p, t, s->step, fmi2True), fmi2OK, "plant doStep");
-        EXPECT_AT_MOST(controller->DoStep(c, t, s->step, fmi2True), fmi2OK, "controller doStep");
-    }
-    EXPECT_AT_MOST(write_row(out, (double)n * s->step, recorders, 2), fmi2Warning, "record");
-    fclose(out);
-    plant->Terminate(p);
-    controller->Terminate(c);
-    plant->FreeInstance(p);
-    controller->FreeInstance(c);
-}
-
 static bool run_scenario(const fmu_set *fmus, const char *path, const char *out_dir)
 {
     scenario_file s;
@@ -356,9 +327,9 @@ static bool run_scenario(const fmu_set *fmus, const char *path, const char *out_
     snprintf(scenario, sizeof scenario, "%s", base ? base + 1 : path);
     char *dot = strrchr(scenario, '.');
     if (dot) *dot = '\0';
-    run_closed_loop(fmus, &s, out_dir, scenario);
+    run_plant_and_controller(fmus, &s, out_dir, scenario, true);
     run_loop_fmu(fmus, &s, out_dir, scenario);
-    run_open_loop(fmus, &s, out_dir, scenario);
+    run_plant_and_controller(fmus, &s, out_dir, scenario, false);
     return harness_failures == 0;
 }
 
