@@ -5,6 +5,8 @@
 #   fmu_cycles   memory / UB workload (valgrind, ASan+UBSan)
 #   fmu_threads  N instances in N threads against serial runs
 #   fuzz_state, fuzz_calls   libFuzzer targets (clang, -DATTITUDE_FUZZ=ON)
+# fmu_driver.c, the importer of every platform (LoadLibrary on Windows), is built
+# by tests/test_win64.py itself, natively and with MinGW-w64.
 #
 # With -DATTITUDE_FUZZ=ON (clang only, together with -DATTITUDE_SANITIZE=ON)
 # the FMU binaries themselves are instrumented for libFuzzer's coverage.
