@@ -26,7 +26,6 @@
  * anything was not as expected. */
 #define __USE_MINGW_ANSI_STDIO 1 /* C99 printf and %.17g on Windows too */
 
-#include <inttypes.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
