@@ -11,6 +11,7 @@ import os
 import shutil
 import struct
 import subprocess
+import sys
 import tempfile
 import zipfile
 from pathlib import Path
@@ -214,3 +215,16 @@ def test_both_platforms_share_one_model_description(name):
         for binary in (f"binaries/linux64/{name}.so", f"binaries/win64/{name}.dll"):
             assert guid.encode() in archive.read(binary), binary
             assert archive.read(binary) == flavour.read(binary), binary
+
+
+def test_without_the_cross_compiler_the_build_says_so_in_one_line(tmp_path):
+    """No silent half-FMU: a configuration without MinGW-w64 (here: pointed at a missing
+    one) says in one line that the FMUs carry linux64 only, and builds no win64 project."""
+    configure = subprocess.run(["cmake", "-S", str(REPOSITORY), "-B", str(tmp_path / "build"),
+                                f"-DPython3_EXECUTABLE={sys.executable}", f"-DFMU_OUTPUT_DIR={tmp_path / 'fmus'}",
+                                f"-DMINGW_W64_GCC={tmp_path / 'missing' / 'x86_64-w64-mingw32-gcc'}"],
+                               capture_output=True, text=True, check=True)
+    output = configure.stdout + configure.stderr
+    [line] = [line for line in output.splitlines() if "win64" in line]
+    assert line.startswith("win64: no x86_64-w64-mingw32-gcc, so the FMUs carry binaries/linux64 only")
+    assert not (tmp_path / "build" / "win64").exists()
