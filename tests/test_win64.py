@@ -120,6 +120,7 @@ def test_every_fmu_carries_linux64_and_win64(name, integer_enumerations):
     with zipfile.ZipFile(fmu_path(name, integer_enumerations)) as archive:
         binaries = sorted(n for n in archive.namelist() if n.startswith("binaries/") and not n.endswith("/"))
     assert binaries == [f"binaries/linux64/{name}.so", f"binaries/win64/{name}.dll"]
+    assert set(fmpy.supported_platforms(str(fmu_path(name, integer_enumerations)))) == {"c-code", "linux64", "win64"}
 
 
 @needs_wine
