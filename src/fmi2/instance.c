@@ -1,5 +1,6 @@
-/* Log messages are formatted here. On Windows with MinGW-w64 they use MinGW's
- * C99 printf instead of msvcrt's, which knows no %zu and writes 1e-005 and 1.#QNAN. */
+/* Log messages are formatted here. On Windows with MinGW-w64 every printf
+ * function is MinGW's C99 one (whatever the MinGW-w64 version), not msvcrt's,
+ * which writes 1e-005, 1.#QNAN and 1.#INF (and knows no %zu before Vista). */
 #define __USE_MINGW_ANSI_STDIO 1
 
 #include "instance.h"
