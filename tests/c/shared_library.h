@@ -1,23 +1,27 @@
 /* Loading an FMU's shared library the way importers do on each platform:
  * LoadLibrary / GetProcAddress on Windows, dlopen / dlsym elsewhere. This is
- * the only platform-specific part of the harnesses' importer (fmu_loader.c);
- * a build for another platform changes FMU_PLATFORM / FMU_LIBRARY_SUFFIX here. */
+ * the only platform-specific part of the harnesses' importer (fmu_loader.c). */
 #ifndef SHARED_LIBRARY_H
 #define SHARED_LIBRARY_H
 
 #include <stdbool.h>
 #include <stddef.h>
 
-/* The FMI 2.0 binaries/<platform> folder and the library suffix of this build. */
+/* The binaries/<platform> folder and the library suffix of this build: FMI 2.0's
+ * names, unless the build defines FMU_PLATFORM (e.g. -DFMU_PLATFORM='"aarch64-linux"',
+ * FMI 3.0's name of a platform FMI 2.0 has none for). */
 #if defined(_WIN32)
-#define FMU_PLATFORM "win64"
 #define FMU_LIBRARY_SUFFIX ".dll"
+#define FMU_DEFAULT_PLATFORM "win64"
 #elif defined(__APPLE__)
-#define FMU_PLATFORM "darwin64"
 #define FMU_LIBRARY_SUFFIX ".dylib"
+#define FMU_DEFAULT_PLATFORM "darwin64"
 #else
-#define FMU_PLATFORM "linux64"
 #define FMU_LIBRARY_SUFFIX ".so"
+#define FMU_DEFAULT_PLATFORM "linux64"
+#endif
+#ifndef FMU_PLATFORM
+#define FMU_PLATFORM FMU_DEFAULT_PLATFORM
 #endif
 
 /* The library at `path`, loaded with its symbols kept local; NULL on failure,
