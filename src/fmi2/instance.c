@@ -1,3 +1,8 @@
+/* Log messages are formatted here. On Windows with MinGW-w64 every printf
+ * function is MinGW's C99 one (whatever the MinGW-w64 version), not msvcrt's,
+ * which writes 1e-005, 1.#QNAN and 1.#INF (and knows no %zu before Vista). */
+#define __USE_MINGW_ANSI_STDIO 1
+
 #include "instance.h"
 
 #include <math.h>

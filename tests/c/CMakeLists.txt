@@ -5,6 +5,8 @@
 #   fmu_cycles   memory / UB workload (valgrind, ASan+UBSan)
 #   fmu_threads  N instances in N threads against serial runs
 #   fuzz_state, fuzz_calls   libFuzzer targets (clang, -DATTITUDE_FUZZ=ON)
+# fmu_driver.c, the importer of every platform (LoadLibrary on Windows), is built
+# by tests/test_win64.py itself, natively and with MinGW-w64.
 #
 # With -DATTITUDE_FUZZ=ON (clang only, together with -DATTITUDE_SANITIZE=ON)
 # the FMU binaries themselves are instrumented for libFuzzer's coverage.
@@ -17,7 +19,7 @@ find_package(Threads REQUIRED)
 set(PLANT_FMU_FOLDER ${CMAKE_BINARY_DIR}/SpacecraftPlant/fmu)
 set(CONTROLLER_FMU_FOLDER ${CMAKE_BINARY_DIR}/AttitudeController/fmu)
 
-add_library(fmu_harness STATIC fmu_loader.c scenario.c)
+add_library(fmu_harness STATIC fmu_loader.c shared_library.c scenario.c)
 target_include_directories(fmu_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${FMI2_HEADERS_DIR})
 target_link_libraries(fmu_harness PUBLIC ${CMAKE_DL_LIBS} m)
 # a harness needs the staged FMU folders complete
