@@ -73,7 +73,7 @@ from fmpy.fmi2 import fmi2Discard
 
 from .master import (Master, ParameterError, SetupError, SimulationStopped, convert,
                      settable_variable, split_name)
-from .metrics import summarize
+from .metrics import rotation_angle, summarize
 from .scenario import ORDERINGS, load_scenario
 
 STATUSES = ("ok", "discard", "error")
@@ -212,6 +212,9 @@ class MonteCarloRanges:
     inertia_error: float | None = 0.1           # relative, each element of J
 
 
+IDENTITY_QUATERNION = np.array([[1.0, 0.0, 0.0, 0.0]])
+
+
 def uniform_quaternion(rng):
     """A unit quaternion (scalar first, λ0 >= 0) uniform on SO(3)."""
     from scipy.spatial.transform import Rotation
@@ -287,7 +290,7 @@ def montecarlo_specs(scenario, runs, seed, ranges=None, fixed=None):
         if ranges.attitude:
             quaternion = uniform_quaternion(stream(0))
             parameters.update(attitude_start(quaternion, parameterization))
-            factors["start_rotation_deg"] = math.degrees(2.0 * math.acos(min(1.0, quaternion[0])))
+            factors["start_rotation_deg"] = float(rotation_angle(IDENTITY_QUATERNION, quaternion[None, :])[0])
         if ranges.omega is not None:
             omega = stream(1).uniform(ranges.omega[0], ranges.omega[1], 3)
             parameters.update({f"plant.omega_start[{i}]": float(w)

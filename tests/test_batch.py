@@ -143,7 +143,7 @@ def test_uniform_attitudes_cover_so3():
     """The rotation angle of a uniform rotation has density (1 - cos θ)/π on [0, π]:
     mean θ = π/2 + 2/π."""
     rng = np.random.default_rng(5)
-    angles = [2 * math.acos(uniform_quaternion(rng)[0]) for _ in range(4000)]
+    angles = [2 * math.atan2(np.linalg.norm(q[1:]), abs(q[0])) for q in (uniform_quaternion(rng) for _ in range(4000))]
     assert np.mean(angles) == pytest.approx(math.pi / 2 + 2 / math.pi, abs=0.03)
 
 

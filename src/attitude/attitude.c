@@ -37,10 +37,13 @@ void attitude_convert(const attitude_parameterization *from, const double p_in[]
 
 double quaternion_angle_between(const double a[4], const double b[4])
 {
-    const double dot = fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
-    const double norms = sqrt((a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3]) *
-                              (b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3]));
-    return 2.0 * acos(fmin(1.0, dot / norms));
+    /* the error quaternion a* (x) b; its angle 2 atan2(|vector part|, |scalar part|)
+     * keeps full relative precision near 0 and pi, where 2 acos(|a . b|) loses it;
+     * no normalisation is needed: atan2 takes the ratio */
+    const double a_conjugate[4] = {a[0], -a[1], -a[2], -a[3]};
+    double error[4];
+    quaternion_multiply(a_conjugate, b, error);
+    return 2.0 * atan2(sqrt(vec3_dot(&error[1], &error[1])), fabs(error[0]));
 }
 
 void quaternion_multiply(const double a[4], const double b[4], double out[4])

@@ -47,7 +47,8 @@ void attitude_rate(const attitude_parameterization *set, const double p[],
 void attitude_convert(const attitude_parameterization *from, const double p_in[],
                       const attitude_parameterization *to, double p_out[]);
 
-/* Rotation angle (rad, 0..pi) between two attitudes given as quaternions. */
+/* Rotation angle (rad, 0..pi) between two attitudes given as quaternions (of any
+ * nonzero norm): 2 atan2(|vector part|, |scalar part|) of a* (x) b. */
 double quaternion_angle_between(const double a[4], const double b[4]);
 
 /* a (x) b, the Hamilton product */
