@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv, write_csv
 
+from orchestration import load_scenario, simulate
 from orchestration.cli import EXIT_FAILED, EXIT_STOPPED, main
 from orchestration.scenario import scenario_names
 
@@ -52,6 +53,17 @@ def test_run_applies_the_command_line_options(tmp_path, capsys):
     assert "jacobi" in capsys.readouterr().out
     values = read_csv(tmp_path / "problem1-euler.csv")
     assert np.allclose(np.diff(values["time"]), 0.2)
+    # tau took effect: the law's omega_c(0) = a + b / tau (31), so with the scenario's tau = 20
+    # and tau = 40, run without the command line, omega_c(0; 10) - omega_c(0; 20) is twice
+    # omega_c(0; 20) - omega_c(0; 40), and b is not 0
+    first = {tau: simulate("problem1-euler", stop_time=0.05, step_size=0.05,
+                           parameters={"controller.tau": tau}).values[0] for tau in (20.0, 40.0)}
+    rate = {tau: np.array([row[f"omega_c[{i}]"] for i in (1, 2, 3)]) for tau, row in first.items()}
+    rate[10.0] = np.array([values[f"omega_c[{i}]"][0] for i in (1, 2, 3)])
+    controller = next(c for c in load_scenario("problem1-euler").components if c.name == "controller")
+    assert float(controller.parameters["tau"].value) == 20.0
+    assert np.linalg.norm(rate[20.0] - rate[40.0]) > 1e-3
+    assert rate[10.0] - rate[20.0] == pytest.approx(2.0 * (rate[20.0] - rate[40.0]), rel=1e-9, abs=1e-15)
 
 
 def test_run_reports_an_fmu_that_stops_it(tmp_path, capsys):

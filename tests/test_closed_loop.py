@@ -17,7 +17,7 @@ import pytest
 from fmpy.util import read_csv
 from scipy.spatial.transform import Rotation
 
-from orchestration import SimulationStopped, simulate
+from orchestration import SimulationStopped, load_scenario, simulate
 
 REFERENCE = Path(__file__).parent / "reference"
 SCENARIOS = ["paper-tracking", "paper-tracking-full", "problem1-euler", "problem2-rodrigues",
@@ -35,6 +35,14 @@ def run(scenario, **options):
         return simulate(scenario, **options).values
     except SimulationStopped as stopped:
         return stopped.result.values
+
+
+def completed_run(scenario, stop_time=None, **options):
+    """The recorded values of a run that must reach its stop time: a discard fails the test."""
+    values = simulate(scenario, stop_time=stop_time, **options).values
+    expected = load_scenario(scenario).stop_time if stop_time is None else stop_time
+    assert values["time"][-1] == pytest.approx(expected, abs=1e-9), "the run stopped early"
+    return values
 
 
 def quaternions(values):
@@ -88,7 +96,7 @@ def test_error_against_the_continuous_loop_shrinks_linearly_with_the_step(scenar
 
 
 def required_rate_at_start(scenario):
-    first = run(scenario, stop_time=0.01, step_size=0.01, record_interval=1)[0]
+    first = completed_run(scenario, stop_time=0.01, step_size=0.01, record_interval=1)[0]
     return np.array([first[f"omega_c[{i}]"] for i in range(1, 4)])
 
 
@@ -102,8 +110,8 @@ SMALL_STEP = 2e-4  # s: the zero-order hold's departure from the law is O(H)
 @pytest.mark.parametrize("scenario", ["problem1-euler", "problem2-rodrigues", "problem2-mrp"])
 def test_kinematic_lyapunov_function_decays_exactly_exponentially(scenario):
     tau = TAU[scenario]
-    values = run(scenario, stop_time=tau, step_size=SMALL_STEP, record_interval=500,
-                 parameters=starting_at(required_rate_at_start(scenario)))
+    values = completed_run(scenario, stop_time=tau, step_size=SMALL_STEP, record_interval=500,
+                           parameters=starting_at(required_rate_at_start(scenario)))
     decay = values["V_c"] / values["V_c"][0]
     assert np.max(np.abs(decay / np.exp(-values["time"] / tau) - 1.0)) < 1e-6
 
@@ -112,15 +120,16 @@ def test_kinematic_lyapunov_function_decays_exactly_exponentially(scenario):
 def test_dynamic_lyapunov_function_decays_at_twice_the_rate(scenario):
     tau = TAU[scenario]
     rate = required_rate_at_start(scenario) + [0.01, -0.005, 0.008]
-    values = run(scenario, stop_time=tau, step_size=SMALL_STEP, record_interval=500, parameters=starting_at(rate))
+    values = completed_run(scenario, stop_time=tau, step_size=SMALL_STEP, record_interval=500,
+                           parameters=starting_at(rate))
     decay = values["V_d"] / values["V_d"][0]
     assert np.max(np.abs(decay / np.exp(-2.0 * values["time"] / tau) - 1.0)) < 1e-4
 
 
 def test_quaternion_kinematic_lyapunov_function_decreases_monotonically():
     scenario = "problem2-quaternion"
-    values = run(scenario, step_size=0.01, record_interval=10,
-                 parameters=starting_at(required_rate_at_start(scenario)))
+    values = completed_run(scenario, step_size=0.01, record_interval=10,
+                           parameters=starting_at(required_rate_at_start(scenario)))
     assert values["V_c"][0] > 1.0  # 160 deg away
     above_rounding = values["V_c"][:-1] > 1e-24  # |Lambda - Lambda_S| above 1e-12
     assert np.count_nonzero(above_rounding) > 1000

@@ -4,7 +4,7 @@ import fmpy
 import pytest
 from fmpy.validation import validate_fmu
 
-from orchestration.fmus import fmu_path
+from orchestration.fmus import FMUS, fmu_path
 from single_fmu import SingleFmu
 
 MODELS = ["SpacecraftPlant", "AttitudeController"]
@@ -15,22 +15,26 @@ def test_fmpy_validate_finds_no_problem(model):
     assert validate_fmu(str(fmu_path(model))) == []
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", FMUS)
 def test_every_variable_is_read_and_every_settable_one_set(model):
+    """Each parameter and input set to a valid value other than its start value reads back
+    as set: a set that did nothing, or wrote another variable, shows."""
     fmu = SingleFmu(model)
     description = fmu.description
     parameters = [v for v in description.modelVariables if v.causality == "parameter"]
     inputs = [v for v in description.modelVariables if v.causality == "input"]
-    # parameters and inputs to their own start values, in the instantiated state
-    fmu.set({v.name: _start(v) for v in parameters + inputs})
+    first = {v.name: _other_than_start(v, 1) for v in parameters + inputs}
+    assert all(first[v.name] != _start(v) for v in parameters + inputs)
+    fmu.set(first)  # in the instantiated state
     fmu.slave.setupExperiment(startTime=0.0)
     fmu.slave.enterInitializationMode()
     fmu.slave.exitInitializationMode()
     values = {v.name: _get(fmu, v) for v in description.modelVariables}
-    for v in parameters + inputs:
-        assert values[v.name] == _start(v), v.name
+    assert {name: values[name] for name in first} == first
     # inputs stay settable while stepping
-    fmu.set({v.name: _start(v) for v in inputs})
+    second = {v.name: _other_than_start(v, 2) for v in inputs}
+    fmu.set(second)
+    assert {v.name: _get(fmu, v) for v in inputs} == second
     fmu.step(0.0, 0.1)  # fmpy raises on a status above fmi2Warning
     fmu.close()
 
@@ -57,6 +61,19 @@ def _start(variable):
     if variable.type == "Boolean":
         return variable.start in ("true", True, "1")
     return int(variable.start)
+
+
+def _other_than_start(variable, k):
+    """A valid value other than the start value: a Real moved by k 1e-4 (1 + |start|) (small
+    enough to keep |Lambda| within 1e-3 of 1 and gammaMax below 90 deg, and the same for the
+    same start, so J stays symmetric), the k-th next enumeration item, the other Boolean."""
+    start = _start(variable)
+    if variable.type == "Real":
+        return start + k * 1e-4 * (1.0 + abs(start))
+    if variable.type == "Boolean":
+        return not start
+    items = len(variable.declaredType.items)
+    return (start - 1 + k) % items + 1
 
 
 def _get(fmu, variable):

@@ -4,7 +4,14 @@ Each tests/reference/open_*.csv was made by tests/reference/make_reference.py (s
 DOP853, rtol 1e-12, on the continuous equations written in Python from the paper); its
 .json companion holds the parameters and the torque held over each communication
 step. The FMU runs at its default internal step: the attitude error, as a rotation
-angle, stays below 1e-9 rad and the rate error below 1e-10 rad/s over 1000 s."""
+angle, stays below 1e-9 rad and the rate error below 1e-10 rad/s over 1000 s.
+
+Every other output is compared over time too, each against its own bound, set about 4-10x
+above the largest error measured over the 24 cases (in parentheses) so that a real change
+shows: Phi 1e-11 rad (2.6e-12; the angles are unwrapped, up to 32 rad), sigma 1e-12
+(2.4e-13), q 2e-12 (1 + |q|^2) (2.6e-13; |q| reaches 377 near 180 deg, where
+dq = (1 + |q|^2)/2 dtheta), M_g 1e-11 of its largest value in the run (8.3e-13; exactly 0
+without the gravity gradient)."""
 import json
 from pathlib import Path
 
@@ -17,6 +24,7 @@ from single_fmu import SingleFmu, vector
 
 REFERENCE = Path(__file__).parent / "reference"
 CASES = sorted(path.stem for path in REFERENCE.glob("open_*.json"))
+OUTPUTS = vector("Lambda", 4) + vector("omega", 3) + vector("Phi", 3) + vector("q", 3) + vector("sigma", 3) + vector("M_g", 3)
 
 
 def run_case(case):
@@ -30,7 +38,7 @@ def run_case(case):
     every = round(spec["sampleInterval"] / step)
     fmu = SingleFmu("SpacecraftPlant")
     fmu.initialize(parameters)
-    outputs = vector("Lambda", 4) + vector("omega", 3)
+    outputs = OUTPUTS
     torque_references = fmu.references(vector("M_c", 3))
     samples = []
     n_steps = round(stop / step)
@@ -50,15 +58,26 @@ def rotation_of(lam):
     return Rotation.from_quat(np.column_stack([lam[:, 1], lam[:, 2], lam[:, 3], lam[:, 0]]))
 
 
+def columns(values, names):
+    return np.column_stack([values[name] for name in names])
+
+
 @pytest.mark.parametrize("case", CASES)
 def test_open_loop_matches_the_reference(case):
-    fmu, reference = run_case(case)
-    assert len(fmu) == len(reference)
-    expected_lambda = np.column_stack([reference[f"Lambda[{i}]"] for i in range(1, 5)])
-    expected_omega = np.column_stack([reference[f"omega[{i}]"] for i in range(1, 4)])
-    angle = (rotation_of(fmu[:, :4]) * rotation_of(expected_lambda).inv()).magnitude()
+    samples, reference = run_case(case)
+    assert len(samples) == len(reference)
+    fmu = {name: samples[:, k] for k, name in enumerate(OUTPUTS)}
+    angle = (rotation_of(columns(fmu, vector("Lambda", 4))) *
+             rotation_of(columns(reference, vector("Lambda", 4))).inv()).magnitude()
     assert np.max(angle) < 1e-9
-    assert np.max(np.abs(fmu[:, 4:] - expected_omega)) < 1e-10
+    assert np.max(np.abs(columns(fmu, vector("omega", 3)) - columns(reference, vector("omega", 3)))) < 1e-10
+    assert np.max(np.abs(columns(fmu, vector("Phi", 3)) - columns(reference, vector("Phi", 3)))) < 1e-11
+    assert np.max(np.abs(columns(fmu, vector("sigma", 3)) - columns(reference, vector("sigma", 3)))) < 1e-12
+    q, expected_q = columns(fmu, vector("q", 3)), columns(reference, vector("q", 3))
+    q_scale = 1.0 + np.sum(expected_q ** 2, axis=1, keepdims=True)
+    assert np.max(np.abs(q - expected_q) / q_scale) < 2e-12
+    m_g, expected_m_g = columns(fmu, vector("M_g", 3)), columns(reference, vector("M_g", 3))
+    assert np.max(np.abs(m_g - expected_m_g)) <= 1e-11 * np.max(np.abs(expected_m_g))
 
 
 def test_every_parameterization_and_frame_is_covered():
