@@ -88,6 +88,13 @@ def run(instances: dict, connections: list, record: dict, steps: int, step: floa
     connections: [(from_instance, output, to_instance, input)], Real;
     record: {instance: [Real variable names]}. Returns {instance: trajectory}.
     """
+    execution, indices, _slaves = build(instances, connections, step)
+    return _observe(execution, indices, record, steps, step)
+
+
+def build(instances: dict, connections: list, step: float = ic.H):
+    """The libcosim execution of `instances` and `connections` (as in run), not yet stepped:
+    (execution, {instance: slave index}, the slaves, to keep alive as long as it)."""
     tmp = ic.scratch_dir("libcosim")
     execution = CosimExecution.from_step_size(step_size=int(round(step * 1e9)))
     indices, slaves = {}, []
@@ -105,7 +112,7 @@ def run(instances: dict, connections: list, record: dict, steps: int, step: floa
         vb = {v.name.decode(): v for v in execution.slave_variables(indices[b])}[bv]
         rc = execution.connect_real_variables(indices[a], va.reference, indices[b], vb.reference)
         assert rc == 0, f"libcosim refused the connection {a}.{av} -> {b}.{bv}"
-    return _observe(execution, indices, record, steps, step)
+    return execution, indices, slaves
 
 
 def run_ssp(ssp_path, record: dict, steps: int, step: float = ic.H) -> dict:
