@@ -33,6 +33,22 @@ from pathlib import Path
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 MODELS = ("SpacecraftPlant", "AttitudeController")
+LOOP = "AttitudeLoop"
+INTEGER_FLAVOUR = "integer-enumerations"
+LOOPS = (LOOP, f"{LOOP}/{INTEGER_FLAVOUR}")
+"""The closed loop as one FMU, in both flavours: here a model name "Model/integer-enumerations"
+is the flavour whose Enumerations are declared Integer (fmus/integer-enumerations/, the same
+binary). The loop names its parts' variables "plant.*" and "controller.*" and has no inputs."""
+ALL_FMUS = MODELS + LOOPS
+
+
+def is_loop(model):
+    return model.partition("/")[0] == LOOP
+
+
+def qualified(model, part, name):
+    """The variable `name` of `part` ("plant" or "controller") as `model` names it."""
+    return f"{part}.{name}" if is_loop(model) else name
 
 fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending = range(6)
 STATUS_NAMES = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending")
@@ -65,12 +81,14 @@ def with_checksum(blob):
 # ---------------------------------------------------------------- the FMU files
 
 def fmu_file(model):
-    """The .fmu of `model`, where the orchestration package finds it ($ATTITUDE_FMU_DIR or fmus/)."""
+    """The .fmu of `model` (of its flavour), where the orchestration package finds it
+    ($ATTITUDE_FMU_DIR or fmus/)."""
     import sys  # noqa: PLC0415
     if str(REPOSITORY) not in sys.path:
         sys.path.append(str(REPOSITORY))
     from orchestration.fmus import fmu_path  # noqa: PLC0415 (keeps this module light for the children)
-    return Path(fmu_path(model))
+    name, _, flavour = model.partition("/")
+    return Path(fmu_path(name, integer_enumerations=flavour == INTEGER_FLAVOUR))
 
 
 _EXTRACTED = []
@@ -85,7 +103,7 @@ def _remove_extracted():
 @functools.lru_cache(maxsize=None)
 def unpacked(model):
     """The folder of the extracted FMU of `model` (once per process)."""
-    folder = Path(tempfile.mkdtemp(prefix=f"robustness-{model}-"))
+    folder = Path(tempfile.mkdtemp(prefix=f"robustness-{model.replace('/', '-')}-"))
     _EXTRACTED.append(folder)
     with zipfile.ZipFile(fmu_file(model)) as archive:
         archive.extractall(folder)
@@ -445,9 +463,9 @@ def run_isolated(function, *args, timeout=120, **kwargs):
 
 
 def isolated(function, *args, **kwargs):
-    """run_isolated with both FMUs extracted and loaded first in this process
+    """run_isolated with the FMUs extracted and loaded first in this process
     (so that the children share them instead of extracting their own)."""
-    for model in MODELS:
+    for model in ALL_FMUS:
         library(model)
     return run_isolated(function, *args, **kwargs)
 
@@ -498,5 +516,6 @@ def harness_path(folder, name):
 
 
 def staged_fmu_folders(folder):
-    """The unpacked FMUs a build folder stages (the binaries of that build)."""
-    return [str(Path(folder) / model / "fmu") for model in MODELS]
+    """The unpacked FMUs a build folder stages (the binaries of that build), in the order of ALL_FMUS."""
+    return [str(Path(folder) / model / "fmu") for model in MODELS + (LOOP,)] + [
+        str(Path(folder) / LOOP / f"fmu-{INTEGER_FLAVOUR}")]

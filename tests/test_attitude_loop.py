@@ -9,6 +9,8 @@ loopStep, so with loopStep = H it does the arithmetic of orchestration.simulate 
   times; loopStep = 10 H does not (the check can tell the two apart).
 - gimbal-lock-euler: the controller's discard comes out of the loop's fmi2DoStep as
   fmi2Discard, at the communication point where the master stops, with the state kept.
+- Every connection inside the loop (controller.Phi[i] = plant.Phi[i], ..., plant.M_c[i] =
+  controller.M_c[i]) holds bit for bit at every communication point, in both flavours.
 """
 import ctypes
 import shutil
@@ -125,6 +127,37 @@ def test_a_longer_communication_step_keeps_the_result_at_the_common_times(loop_m
     # the same check sees the coarser exchange of loopStep = 10 H
     assert largest_difference(loop_run(loop_model, name, stop_time, 10 * step, loop_step=10 * step),
                               reference) > 1e-6
+
+
+def connected_pairs():
+    """(loop output, loop output) for every connection inside the loop: the controller's
+    inputs from the plant's outputs of the same name, the plant's M_c from the controller's."""
+    def inputs(model):
+        return [v.name for v in fmpy.read_model_description(str(fmu_path(model))).modelVariables
+                if v.causality == "input"]
+    return ([(f"controller.{name}", f"plant.{name}") for name in inputs("AttitudeController")]
+            + [(f"plant.{name}", f"controller.{name}") for name in inputs("SpacecraftPlant")])
+
+
+@pytest.mark.parametrize("integer_enumerations", [False, True], ids=["enumerations", "integer-enumerations"])
+def test_every_connected_input_is_the_output_it_comes_from_at_every_point(loop_model, integer_enumerations):
+    """paper-tracking for 20 s, communication step 10 H with loopStep = H: at every
+    communication point each part's connected input equals, bit for bit, the output of the
+    other part it is connected to (the exchange at that point)."""
+    pairs = connected_pairs()
+    assert len(pairs) == 19
+    scenario = load_scenario("paper-tracking")
+    step = scenario.step_size
+    result = fmpy.simulate_fmu(str(fmu_path(LOOP, integer_enumerations=integer_enumerations)), stop_time=20.0,
+                               output_interval=10 * step,
+                               start_values=loop_parameters(loop_model, scenario) | {"loopStep": step},
+                               output=sorted({name for pair in pairs for name in pair}))
+    assert len(result) == 201
+    for to, source in pairs:
+        assert np.array_equal(result[to], result[source]), f"{to} != {source}"
+    # the run moves: attitude, rate and torque change from point to point
+    for name in ("plant.Phi[2]", "plant.omega[1]", "controller.M_c[1]"):
+        assert np.count_nonzero(np.diff(result[name])) >= 190, name
 
 
 class Messages:

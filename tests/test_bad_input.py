@@ -2,7 +2,8 @@
 (docs/ROBUSTNESS.md, parts 2, 3 and 9).
 
 Every refusal must be a defined status with a logged message that names
-the variable (or argument) and its value, and must leave the instance as it
+the variable (or argument) and its value (the loop FMU, both flavours, by its
+parts' prefixed names, with a line naming the part the message comes from), and must leave the instance as it
 was before the call: the outputs read back (fmi2GetReal is allowed in the
 error state, for debugging) and the serialized FMU state (its model data,
 time and stop time) are compared bit for bit. Each case runs in a forked
@@ -13,9 +14,9 @@ import math
 
 import pytest
 
-from fmu_fixtures import (MODELS, Instance, LOGGER, CallbackFunctions, ALLOCATE, FREE, blob_parts, description,
-                          fmi2CoSimulation, fmi2Discard, fmi2Error, fmi2OK, fmi2Warning, isolated, library,
-                          real_outputs, unpacked, vector, vr_array)
+from fmu_fixtures import (ALL_FMUS, LOOPS, MODELS, Instance, LOGGER, CallbackFunctions, ALLOCATE, FREE, blob_parts,
+                          description, fmi2CoSimulation, fmi2Discard, fmi2Error, fmi2OK, fmi2Warning, is_loop, isolated,
+                          library, qualified, real_outputs, unpacked, vector, vr_array)
 
 PLANT, CONTROLLER = MODELS
 HALF_PI = math.pi / 2
@@ -88,7 +89,19 @@ BAD_PARAMETERS = [
 ]
 
 
-def _bad_parameters(model, parameters, expected):
+# The loop, both flavours: a choice of the parts' sets with prefixed names (the part's
+# message, then the loop's line naming the part), and its own loopStep.
+LOOP_BAD_PARAMETERS = [
+    (loop, {f"{'plant' if model == PLANT else 'controller'}.{name}": value for name, value in parameters.items()},
+     expected, "plant" if model == PLANT else "controller")
+    for loop in LOOPS
+    for model, parameters, expected in BAD_PARAMETERS
+    if any(key in parameters for key in ("J[1,2]", "mu", "internalStep", "Phi_start[1]", "q_start[2]", "gammaMax",
+                                         "tau", "J[3,3]", "R", "Lambda_target[1]", "Phi_period[3]", "qNormMax"))
+] + [(loop, {"loopStep": value}, [f"loopStep = {value:g} must be > 0"], None) for loop in LOOPS for value in (0.0, -0.01)]
+
+
+def _bad_parameters(model, parameters, expected, part=None):
     fmu = Instance(model)
     assert fmu.setup(0.0, 10.0) == fmi2OK and fmu.enter() == fmi2OK
     assert fmu.set(parameters) == fmi2OK  # any finite value is accepted here; the check is on leaving
@@ -99,8 +112,10 @@ def _bad_parameters(model, parameters, expected):
         assert status == fmi2OK, errors
         return
     assert status == fmi2Error
-    assert any(all(part in text for part in expected) for text in errors), errors
+    assert any(all(piece in text for piece in expected) for text in errors), errors
     assert INITIALIZATION_FAILED in errors
+    if part:  # the loop names the part the message comes from
+        assert f"(the message above is from the {part}: variables {part}.*)" in errors, errors
     # the instance is in the error state: no step; fmi2Reset and a valid run recover it
     assert fmu.step(0.0, 0.1) == fmi2Error
     assert fmu.reset() == fmi2OK
@@ -115,8 +130,17 @@ def test_bad_parameter_is_refused_when_leaving_initialization(model, parameters,
     isolated(_bad_parameters, model, parameters, expected)
 
 
+@pytest.mark.parametrize("model, parameters, expected, part", LOOP_BAD_PARAMETERS,
+                         ids=[f"{m}-{'-'.join(f'{k}={v:g}' for k, v in p.items())}"[:90]
+                              for m, p, _, _ in LOOP_BAD_PARAMETERS])
+def test_bad_parameter_of_the_loop_is_refused_with_its_part_named(model, parameters, expected, part):
+    isolated(_bad_parameters, model, parameters, expected, part)
+
+
 ENUMERATIONS = [(PLANT, "parameterization", 4), (PLANT, "referenceFrame", 2), (CONTROLLER, "law", 4),
-                (CONTROLLER, "referenceFrame", 2)]
+                (CONTROLLER, "referenceFrame", 2)] + [
+    (loop, name, n) for loop in LOOPS for name, n in (("plant.parameterization", 4), ("plant.referenceFrame", 2),
+                                                      ("controller.law", 4), ("controller.referenceFrame", 2))]
 
 
 def _enumeration_out_of_range(model, name, n_items, value):
@@ -182,7 +206,7 @@ def _non_finite_everywhere(model, spelling):
     return tried
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 @pytest.mark.parametrize("spelling", list(NON_FINITE))
 def test_non_finite_value_is_refused_everywhere(model, spelling):
     tried = isolated(_non_finite_everywhere, model, spelling, timeout=300)
@@ -210,8 +234,9 @@ def _parameters_and_outputs_are_not_settable_while_stepping(model):
     fmu = Instance(model)
     assert fmu.initialize() == fmi2OK
     mark = fmu.mark()
-    assert fmu.set({"mu": 1.0}) == fmi2Error
-    assert "fmi2SetReal: mu (a parameter) cannot be set in state stepComplete" in fmu.errors_since(mark)
+    mu = qualified(model, "plant", "mu")
+    assert fmu.set({mu: 1.0}) == fmi2Error
+    assert f"fmi2SetReal: {mu} (a parameter) cannot be set in state stepComplete" in fmu.errors_since(mark)
     fmu.free()
     fmu = Instance(model)
     output = real_outputs(model)[0]
@@ -221,7 +246,7 @@ def _parameters_and_outputs_are_not_settable_while_stepping(model):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_parameters_while_stepping_and_outputs_are_not_settable(model):
     isolated(_parameters_and_outputs_are_not_settable_while_stepping, model)
 
@@ -292,6 +317,35 @@ def test_recovery_from_a_refused_input_through_a_saved_state(model):
     isolated(_recovery_after_a_refused_input, model)
 
 
+def _connected_inputs_of_the_loop_are_refused(model):
+    """The parts' inputs are connected inside the loop and reported as outputs: fmi2SetReal
+    refuses each, by its prefixed name, in every state, and the instance is kept."""
+    connected = [f"{part}.{v.name}" for part, own in (("plant", PLANT), ("controller", CONTROLLER))
+                 for v in description(own).of("input", "Real")]
+    assert len(connected) == 19 and all(description(model).variables[name].causality == "output"
+                                        for name in connected)
+    for name in connected:
+        for state in ("instantiated", "initializationMode", "stepComplete"):
+            fmu = Instance(model)
+            if state != "instantiated":
+                assert fmu.setup(0.0, 10.0) == fmi2OK and fmu.enter() == fmi2OK
+            if state == "stepComplete":
+                assert fmu.exit() == fmi2OK and fmu.step(0.0, 0.1) == fmi2OK
+                outputs, blob = _before(fmu)
+            mark = fmu.mark()
+            assert fmu.set({name: 0.25}) == fmi2Error
+            assert f"fmi2SetReal: {name} (an output) cannot be set in state {state}" in fmu.errors_since(mark)
+            if state == "stepComplete":
+                _kept(fmu, outputs, blob)
+            fmu.free()
+    return len(connected)
+
+
+@pytest.mark.parametrize("model", LOOPS)
+def test_connected_inputs_of_the_loop_are_not_settable(model):
+    assert isolated(_connected_inputs_of_the_loop_are_refused, model) == 19
+
+
 def _quaternion_input_far_from_unit(value, expected):
     fmu, time = _stepping(CONTROLLER, {"law": 2})
     norm = math.sqrt(sum(x * x for x in value))
@@ -356,7 +410,7 @@ def _bad_step(model, kind):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 @pytest.mark.parametrize("kind", ["later point", "earlier point", "NaN point", "zero step", "negative step",
                                   "NaN step", "infinite step", "past stop", "past stop, far"])
 def test_bad_communication_step_is_refused_and_the_state_kept(model, kind):
@@ -374,7 +428,7 @@ def _steps_to_the_stop_time(model):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_a_step_to_the_stop_time_and_without_one_is_accepted(model):
     isolated(_steps_to_the_stop_time, model)
 
@@ -387,7 +441,7 @@ def _bad_experiment(model, start, stop):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 @pytest.mark.parametrize("start, stop", [(math.nan, None), (math.inf, None), (1.0, 0.5), (0.0, math.nan),
                                          (0.0, math.inf)])
 def test_bad_experiment_times_are_refused(model, start, stop):
@@ -401,7 +455,7 @@ def _bad_value_references(model):
     real = ctypes.c_double()
     for vr, message in [(n, f"value reference {n} is not a Real variable of {description(model).identifier}"),
                         (2**32 - 1, "value reference 4294967295 is not a Real variable"),
-                        (fmu.vr("referenceFrame"), "is not a Real variable")]:
+                        (fmu.vr(qualified(model, "plant", "referenceFrame")), "is not a Real variable")]:
         mark = fmu.mark()
         assert fmu.dll.fmi2GetReal(fmu.c, vr_array([vr]), 1, ctypes.byref(real)) == fmi2Error
         assert any(message in text for text in fmu.errors_since(mark)), fmu.messages_since(mark)
@@ -412,7 +466,7 @@ def _bad_value_references(model):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_bad_value_references_and_null_arrays_are_refused(model):
     isolated(_bad_value_references, model)
 
@@ -426,7 +480,7 @@ def _errors_reach_the_logger_with_logging_off(model):
     assert ("logStatusError" in {c for _, c, _ in fmu.messages}
             and "fmi2Terminate: illegal call in state instantiated" in [t for _, _, t in fmu.messages])
     assert fmu.reset() == fmi2OK
-    assert fmu.initialize({"mu": -1.0}) == fmi2Error
+    assert fmu.initialize({qualified(model, "plant", "mu"): -1.0}) == fmi2Error
     assert any("mu = -1 must be > 0" in t for t in fmu.errors_since(0))
     fmu.free()
     # with loggingOn the debug messages come too, under logDebug
@@ -435,7 +489,7 @@ def _errors_reach_the_logger_with_logging_off(model):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_errors_reach_the_logger_when_logging_is_off(model):
     isolated(_errors_reach_the_logger_with_logging_off, model)
 
@@ -463,7 +517,7 @@ def _debug_categories(model):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_debug_log_categories(model):
     isolated(_debug_categories, model)
 
@@ -474,7 +528,7 @@ def _null_logger_and_environment(model):
     assert fmu.c
     assert fmu.terminate() == fmi2Error
     assert fmu.reset() == fmi2OK
-    assert fmu.initialize({"tau" if model == CONTROLLER else "mu": -1.0}) == fmi2Error
+    assert fmu.initialize({"tau" if model == CONTROLLER else qualified(model, "plant", "mu"): -1.0}) == fmi2Error
     assert fmu.reset() == fmi2OK and fmu.initialize() == fmi2OK and fmu.step(0.0, 0.1) == fmi2OK
     assert fmu.step(1.0, 0.1) == fmi2Error
     fmu.free()
@@ -501,7 +555,7 @@ def _null_logger_and_environment(model):
     assert dll.fmi2Instantiate(b"none", fmi2CoSimulation, guid, None, None, 0, 0) is None
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_null_logger_and_null_environment_are_handled(model):
     isolated(_null_logger_and_environment, model)
 
@@ -517,7 +571,7 @@ def _instantiate_refusals(model):
         assert any(status == fmi2Error and expected[key] in text for status, _, text in fmu.messages), fmu.messages
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_instantiate_refuses_bad_arguments_with_a_message(model):
     isolated(_instantiate_refusals, model)
 
@@ -546,7 +600,7 @@ def _long_texts(model):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_very_long_names_and_categories_are_handled(model):
     isolated(_long_texts, model)
 
@@ -592,6 +646,9 @@ OVERFLOWS = [
     pytest.param(CONTROLLER, {"program": True, "Phi_amplitude[2]": 0.1, "Phi_period[2]": 1e-200}, {},
                  id="controller-period-1e-200"),
     pytest.param(CONTROLLER, {"law": 2}, {"omega[1]": 1e300, "omega[2]": 1e300}, id="controller-rate-1e300"),
+    *[pytest.param(loop, parameters, {}, id=f"{loop}-{name}") for loop in LOOPS for name, parameters in (
+        ("R-1e-100", {"plant.R": 1e-100}), ("tau-1e-320", {"controller.tau": 1e-320}),
+        ("rate-1e300", {"plant.omega_start[1]": 1e300, "plant.omega_start[2]": 1e300}))],
 ]
 
 

@@ -22,6 +22,10 @@ state. stepInProgress and stepCanceled cannot be reached (the steps are
 synchronous, canRunAsynchronuously = false), so they are not columns;
 "startAndEnd" is the state before fmi2Instantiate: the only instance handle
 there is NULL.
+
+The loop FMU (AttitudeLoop, both flavours) goes through the same matrix, its
+parts' variables by their prefixed names; having no inputs, its input row sets
+no variable (the state mask alone). Its cells run one forked child per row.
 """
 import ctypes
 import math
@@ -29,8 +33,9 @@ import re
 
 import pytest
 
-from fmu_fixtures import (FUNCTIONS, MODELS, fmi2Discard, fmi2DoStepStatus, fmi2Error, fmi2LastSuccessfulTime, fmi2Warning,
-                          fmi2OK, fmi2PendingStatus, fmi2Terminated, Instance, library, run_isolated, vr_array)
+from fmu_fixtures import (FUNCTIONS, LOOPS, MODELS, fmi2Discard, fmi2DoStepStatus, fmi2Error, fmi2LastSuccessfulTime,
+                          fmi2Warning, fmi2OK, fmi2PendingStatus, fmi2Terminated, Instance, is_loop, library, qualified,
+                          run_isolated, vr_array)
 
 START, INSTANTIATED, INITIALIZATION, STEP_COMPLETE, STEP_FAILED, TERMINATED, ERROR = (
     "startAndEnd", "instantiated", "initializationMode", "stepComplete", "stepFailed", "terminated", "error")
@@ -132,12 +137,13 @@ def _drive(model, state):
     if state == INSTANTIATED:
         return fmu, saved, 0.0
     assert fmu.setup(0.0, 10.0) == fmi2OK and fmu.enter() == fmi2OK
-    if model == "SpacecraftPlant":
+    if model != "AttitudeController":
         # about body x at 1 rad/s from gamma = 1.5 rad: gammaMax (89 deg) is passed at t = 0.053 s
-        assert fmu.set({"parameterization": 1, "referenceFrame": 2, "gravityGradient": False,
-                        "Phi_start[1]": 1.5, "omega_start[1]": 1.0}) == fmi2OK
-    else:
-        assert fmu.set({"law": 1}) == fmi2OK
+        assert fmu.set({qualified(model, "plant", name): value for name, value in (
+            ("parameterization", 1), ("referenceFrame", 2), ("gravityGradient", False), ("Phi_start[1]", 1.5),
+            ("omega_start[1]", 1.0))}) == fmi2OK
+    if model != "SpacecraftPlant":
+        assert fmu.set({qualified(model, "controller", "law"): 1}) == fmi2OK
     if state == INITIALIZATION:
         return fmu, saved, 0.0
     assert fmu.exit() == fmi2OK, fmu.messages
@@ -154,6 +160,9 @@ def _drive(model, state):
 
 
 def _variables(model):
+    if is_loop(model):  # no inputs: the input rows call with no variable (the state mask alone)
+        return {"input": None, "output": "plant.Phi[1]", "real parameter": "plant.mu",
+                "enumeration": "plant.referenceFrame", "boolean": "plant.gravityGradient"}
     plant = model == "SpacecraftPlant"
     return {"input": "M_c[1]" if plant else "Phi[1]", "output": "Phi[1]" if plant else "M_c[1]",
             "real parameter": "mu", "enumeration": "referenceFrame",
@@ -167,7 +176,7 @@ def _call(fmu, row, saved, time):
     real, integer, flag = ctypes.c_double(0.0), ctypes.c_int(1), ctypes.c_int(0)
 
     def vr(key):
-        return vr_array([fmu.vr(names[key])])
+        return vr_array([fmu.vr(names[key] or names["output"])])
 
     if row == "fmi2GetTypesPlatform":
         return None, dll.fmi2GetTypesPlatform().decode()
@@ -202,6 +211,8 @@ def _call(fmu, row, saved, time):
     if row == "fmi2GetString":
         return dll.fmi2GetString(c, None, 0, None), None  # these FMUs have no String variables
     if row == "fmi2SetReal":
+        if names["input"] is None:
+            return dll.fmi2SetReal(c, None, 0, None), None
         return dll.fmi2SetReal(c, vr("input"), 1, ctypes.byref(real)), None
     if row == "fmi2SetReal(parameter)":
         return dll.fmi2SetReal(c, vr("real parameter"), 1, ctypes.byref(ctypes.c_double(3.986004e14))), None
@@ -368,6 +379,7 @@ CASES = [(model, row, state) for model in MODELS for row in ROWS for state in ST
 
 def test_the_matrix_has_every_cell():
     assert len(CASES) == len(MODELS) * (34 + len(VARIANT_ALLOWED)) * 7 == 532
+    assert len(ROWS) * len(STATES) * len(LOOPS) == 532  # the loop's, run row by row
 
 
 def _id(case):
@@ -379,7 +391,26 @@ def _id(case):
 def test_call_sequence(case):
     model, row, state = case
     library(model)  # extracted and loaded once, in this process, before the fork
-    result = run_isolated(run_case, model, row, state, timeout=60)
+    check_case(model, row, state, run_isolated(run_case, model, row, state, timeout=60))
+
+
+def run_row(model, row):
+    """The cells of one row, every state, in this (forked) process: {state: result}."""
+    return {state: run_case(model, row, state) for state in STATES}
+
+
+@pytest.mark.parametrize("model", LOOPS)
+@pytest.mark.parametrize("row", ROWS)
+def test_call_sequence_of_the_loop(model, row):
+    """The loop FMU (both flavours) through the same matrix, one forked child per row."""
+    library(model)
+    results = run_isolated(run_row, model, row, timeout=120)
+    for state in STATES:
+        check_case(model, row, state, results[state])
+
+
+def check_case(model, row, state, result):
+    """The assertions of one cell on what run_case found."""
     status, messages = result["status"], result["messages"]
     function = row.split("(")[0]
     allowed = state in ALLOWED.get(row, VARIANT_ALLOWED.get(row, set()))

@@ -10,6 +10,9 @@
   and the instance can still restore a good state afterwards.
 * Freeing a state twice, or a state that is not the instance's, returns
   fmi2Error without crashing.
+
+The loop FMU (AttitudeLoop, both flavours) goes through all of it: its rollback
+scenarios are its parts' (prefixed), with two loop sub-steps per step.
 """
 import ctypes
 import math
@@ -19,8 +22,8 @@ import struct
 import pytest
 
 from fmu_fixtures import (BLOB_CHECKSUM_OFFSET, BLOB_GUID_OFFSET, BLOB_HEADER, BLOB_TIME_OFFSET,
-                          BLOB_VERSION_OFFSET, MODELS, Instance, blob_parts, fmi2Error, fmi2FMUstate, fmi2OK,
-                          isolated, real_outputs, run_isolated, with_checksum)
+                          BLOB_VERSION_OFFSET, ALL_FMUS, LOOPS, MODELS, Instance, blob_parts, fmi2Error,
+                          fmi2FMUstate, fmi2OK, isolated, real_outputs, run_isolated, with_checksum)
 
 PLANT, CONTROLLER = MODELS
 STEP = 0.05
@@ -39,6 +42,13 @@ SETUPS.update({
                                          "Phi_period[2]": 20.0, "feedforward": True},
                             ["Phi[1]", "Phi[2]", "omega[1]", "omega[2]", "omega[3]", "q[1]", "sigma[2]"])
     for law in (1, 2, 3, 4)
+})
+SETUPS.update({
+    # the loop (no inputs): both parts' setups, prefixed, with two sub-steps per step
+    f"{loop}-{k}": (loop, {f"plant.{name}": value for name, value in SETUPS[f"{PLANT}-{k}"][1].items()}
+                    | {f"controller.{name}": value for name, value in SETUPS[f"{CONTROLLER}-{k}"][1].items()}
+                    | {"loopStep": STEP / 2}, [])
+    for loop in LOOPS for k in (1, 2, 3, 4)
 })
 
 
@@ -60,7 +70,7 @@ def _steps(fmu, key, first, last):
     _, _, names = SETUPS[key]
     rows = []
     for k in range(first, last):
-        assert fmu.set_reals(names, _inputs(names, k)) == fmi2OK
+        assert not names or fmu.set_reals(names, _inputs(names, k)) == fmi2OK
         assert fmu.step(k * STEP, STEP) == fmi2OK, fmu.messages[-2:]
         rows.append([v.hex() for v in fmu.get(real_outputs(fmu.model))])
     return rows
@@ -152,7 +162,7 @@ def _state_survives_reset_and_many_states(model):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_states_survive_reset_are_reusable_and_many(model):
     isolated(_state_survives_reset_and_many_states, model)
 
@@ -199,7 +209,7 @@ def _every_byte_flipped(model):
     return 3 * len(blob)
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_every_single_byte_corruption_is_refused(model):
     tried = isolated(_every_byte_flipped, model, timeout=300)
     assert tried > 3 * 600
@@ -243,13 +253,13 @@ def _bad_blobs(model):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_truncated_forged_and_wrong_version_blobs_are_refused(model):
     isolated(_bad_blobs, model)
 
 
 def _other_model(model):
-    other = CONTROLLER if model == PLANT else PLANT
+    other = CONTROLLER if model == PLANT else PLANT  # the loop's other model: the plant
     fmu, good, blob = _instance_with_blob(model)
     them, their_state, their_blob = _instance_with_blob(other)
     # the other model's blob as it is (a different size) ...
@@ -268,7 +278,7 @@ def _other_model(model):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_other_models_blobs_and_states_are_refused(model):
     isolated(_other_model, model)
 
@@ -314,7 +324,7 @@ def _double_and_foreign_free(model):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_double_free_and_foreign_states_are_refused_without_crashing(model):
     isolated(_double_and_foreign_free, model)
 
@@ -336,7 +346,7 @@ def _serialization_sizes(model):
     fmu.free()
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", ALL_FMUS)
 def test_serialization_sizes_are_checked(model):
     isolated(_serialization_sizes, model)
 

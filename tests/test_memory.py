@@ -30,7 +30,7 @@ from pathlib import Path
 
 import pytest
 
-from fmu_fixtures import (MODELS, REPOSITORY, build_harnesses, harness_path, staged_fmu_folders, unpacked)
+from fmu_fixtures import (ALL_FMUS, REPOSITORY, build_harnesses, harness_path, staged_fmu_folders, unpacked)
 
 VALGRIND = shutil.which("valgrind")
 CLANG = shutil.which("clang")
@@ -63,8 +63,8 @@ def plain_build():
 
 @pytest.fixture(scope="module")
 def fmu_folders():
-    """The unpacked FMUs under test."""
-    return [str(unpacked(model)) for model in MODELS]
+    """The unpacked FMUs under test: plant, controller, and the loop in both flavours."""
+    return [str(unpacked(model)) for model in ALL_FMUS]
 
 
 def _valgrind(command, log):
@@ -91,7 +91,8 @@ def test_cycles_under_valgrind_memcheck(plain_build, fmu_folders, tmp_path):
                      *fmu_folders], log)
     text, errors, definitely, indirectly = _valgrind_summary(log)
     assert run.returncode == 0, f"{run.stdout}\n{run.stderr}\n{text[-4000:]}"
-    assert f"{cycles} cycles x {steps} steps + every function in every state + error paths: OK" in run.stdout
+    assert run.stdout.count(f"{cycles} cycles x {steps} steps + every function in every state + error paths: OK") \
+        == len(ALL_FMUS)
     assert "fmu_cycles: 0 failure(s)" in run.stdout
     assert errors and errors.group(1) == "0", text[-4000:]
     # no leak at all ("All heap blocks were freed"), or none definitely / indirectly lost
@@ -134,9 +135,10 @@ def test_cycles_under_address_and_undefined_behaviour_sanitizers(asan_build):
     assert run.returncode == 0, report[-6000:]
     assert "ERROR: AddressSanitizer" not in report and "ERROR: LeakSanitizer" not in report
     assert "runtime error" not in report  # UBSan
-    for model in MODELS:
-        assert f"fmu_cycles: {model}: {cycles} cycles x {steps} steps + every function in every state + " \
-               f"error paths: OK" in run.stdout
+    identifiers = [model.partition("/")[0] for model in ALL_FMUS]  # the loop's two flavours print the same
+    for identifier in set(identifiers):
+        assert run.stdout.count(f"fmu_cycles: {identifier}: {cycles} cycles x {steps} steps + every function in "
+                                f"every state + error paths: OK") == identifiers.count(identifier), run.stdout
 
 
 def test_threads_under_address_and_undefined_behaviour_sanitizers(asan_build):
@@ -146,7 +148,7 @@ def test_threads_under_address_and_undefined_behaviour_sanitizers(asan_build):
     report = run.stdout + run.stderr
     assert run.returncode == 0, report[-6000:]
     assert "runtime error" not in report and "Sanitizer" not in report
-    assert run.stdout.count("bit-identical to the serial runs") == 3
+    assert run.stdout.count("bit-identical to the serial runs") == len(ALL_FMUS) + 1
 
 
 def test_the_asan_build_is_instrumented(asan_build):

@@ -16,12 +16,15 @@ find_package(Threads REQUIRED)
 # the unpacked FMUs the build stages before packing them
 set(PLANT_FMU_FOLDER ${CMAKE_BINARY_DIR}/SpacecraftPlant/fmu)
 set(CONTROLLER_FMU_FOLDER ${CMAKE_BINARY_DIR}/AttitudeController/fmu)
+set(LOOP_FMU_FOLDER ${CMAKE_BINARY_DIR}/AttitudeLoop/fmu)
+set(LOOP_INTEGER_FMU_FOLDER ${CMAKE_BINARY_DIR}/AttitudeLoop/fmu-integer-enumerations)
+set(FMU_FOLDERS ${PLANT_FMU_FOLDER} ${CONTROLLER_FMU_FOLDER} ${LOOP_FMU_FOLDER} ${LOOP_INTEGER_FMU_FOLDER})
 
 add_library(fmu_harness STATIC fmu_loader.c scenario.c)
 target_include_directories(fmu_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${FMI2_HEADERS_DIR})
 target_link_libraries(fmu_harness PUBLIC ${CMAKE_DL_LIBS} m)
 # a harness needs the staged FMU folders complete
-add_dependencies(fmu_harness SpacecraftPlant_fmu AttitudeController_fmu)
+add_dependencies(fmu_harness SpacecraftPlant_fmu AttitudeController_fmu AttitudeLoop_fmu)
 
 add_executable(fmu_cycles fmu_cycles.c)
 target_link_libraries(fmu_cycles PRIVATE fmu_harness)
@@ -30,15 +33,15 @@ add_executable(fmu_threads fmu_threads.c)
 target_link_libraries(fmu_threads PRIVATE fmu_harness Threads::Threads)
 
 enable_testing()
-add_test(NAME fmu_cycles COMMAND fmu_cycles --cycles 50 --steps 200 ${PLANT_FMU_FOLDER} ${CONTROLLER_FMU_FOLDER})
-add_test(NAME fmu_threads COMMAND fmu_threads --threads 8 --steps 500 ${PLANT_FMU_FOLDER} ${CONTROLLER_FMU_FOLDER})
+add_test(NAME fmu_cycles COMMAND fmu_cycles --cycles 50 --steps 200 ${FMU_FOLDERS})
+add_test(NAME fmu_threads COMMAND fmu_threads --threads 8 --steps 500 ${FMU_FOLDERS})
 
 if(ATTITUDE_FUZZ)
     if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
         message(FATAL_ERROR "ATTITUDE_FUZZ needs clang (-DCMAKE_C_COMPILER=clang)")
     endif()
     # coverage instrumentation of everything that goes into the FMU binaries
-    foreach(target attitude fmi2_layer SpacecraftPlant AttitudeController)
+    foreach(target attitude fmi2_layer SpacecraftPlant AttitudeController AttitudeLoop)
         set_property(TARGET ${target} APPEND PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
     endforeach()
     foreach(fuzzer fuzz_state fuzz_calls)
@@ -47,6 +50,7 @@ if(ATTITUDE_FUZZ)
         target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer,address,undefined)
         target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer,address,undefined -rdynamic)
         target_compile_definitions(${fuzzer} PRIVATE
-            PLANT_FMU_FOLDER="${PLANT_FMU_FOLDER}" CONTROLLER_FMU_FOLDER="${CONTROLLER_FMU_FOLDER}")
+            PLANT_FMU_FOLDER="${PLANT_FMU_FOLDER}" CONTROLLER_FMU_FOLDER="${CONTROLLER_FMU_FOLDER}"
+            LOOP_FMU_FOLDER="${LOOP_FMU_FOLDER}")
     endforeach()
 endif()

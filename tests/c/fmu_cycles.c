@@ -3,7 +3,8 @@
  *
  *   fmu_cycles [--cycles N] [--steps M] [--no-abuse] FMU_FOLDER...
  *
- * For each unpacked FMU folder (SpacecraftPlant and/or AttitudeController):
+ * For each unpacked FMU folder (SpacecraftPlant, AttitudeController and/or
+ * AttitudeLoop, in either flavour; the loop's parts by their prefixed names):
  *   - N cycles (default 1000) of instantiate -> parameters of variant `cycle`
  *     -> initialise -> M steps (default 1000, inputs set and every output read
  *     each step) -> in the middle: get FMU state, serialize, deserialize, set
@@ -15,7 +16,7 @@
  *     references, NaN/Inf values, out-of-range enumerations, bad parameters,
  *     corrupted / truncated / foreign FMU state blobs (every byte flipped),
  *     freeing states twice or foreign ones, NULL logger and environment.
- * With two folders the blobs of one model are also fed to the other.
+ * With several folders the blobs of each model are also fed to the next one.
  * Exit status 0 when every call returned what was expected, 1 otherwise. */
 #include <math.h>
 #include <stdint.h>
@@ -144,15 +145,21 @@ static fmi2Component drive(const model_view *view, const fmi2CallbackFunctions *
     if (state == S_INSTANTIATED) return c;
     EXPECT_STATUS(lib->SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2True, 10.0), fmi2OK, "fmi2SetupExperiment");
     EXPECT_STATUS(lib->EnterInitializationMode(c), fmi2OK, "fmi2EnterInitializationMode");
-    if (view->plant) {
+    char name[FMU_NAME_CAPACITY];
+    if (view->kind != MODEL_CONTROLLER) {
         /* about body x at 1 rad/s from gamma = 1.5 rad: gammaMax (89 deg) is passed at t = 0.053 s */
-        EXPECT_STATUS(set_by_name(lib, c, "parameterization", 1), fmi2OK, "parameterization");
-        EXPECT_STATUS(set_by_name(lib, c, "referenceFrame", 2), fmi2OK, "referenceFrame");
-        EXPECT_STATUS(set_by_name(lib, c, "gravityGradient", 0), fmi2OK, "gravityGradient");
-        EXPECT_STATUS(set_by_name(lib, c, "Phi_start[1]", 1.5), fmi2OK, "Phi_start[1]");
-        EXPECT_STATUS(set_by_name(lib, c, "omega_start[1]", 1.0), fmi2OK, "omega_start[1]");
-    } else {
-        EXPECT_STATUS(set_by_name(lib, c, "law", 1), fmi2OK, "law");
+        const struct {
+            const char *name;
+            double value;
+        } gimbal[] = {{"parameterization", 1}, {"referenceFrame", 2}, {"gravityGradient", 0},
+                      {"Phi_start[1]", 1.5}, {"omega_start[1]", 1.0}};
+        for (size_t k = 0; k < sizeof gimbal / sizeof gimbal[0]; k++) {
+            part_variable(view, "plant", gimbal[k].name, name);
+            EXPECT_STATUS(set_by_name(lib, c, name, gimbal[k].value), fmi2OK, name);
+        }
+    }
+    if (view->kind != MODEL_PLANT) {
+        EXPECT_STATUS(set_by_name(lib, c, part_variable(view, "controller", "law", name), 1), fmi2OK, name);
     }
     if (state == S_INITIALIZATION) return c;
     EXPECT_STATUS(lib->ExitInitializationMode(c), fmi2OK, "fmi2ExitInitializationMode");
@@ -160,7 +167,7 @@ static fmi2Component drive(const model_view *view, const fmi2CallbackFunctions *
     *time = 0.01;
     switch (state) {
     case S_STEP_FAILED:
-        if (!view->plant) EXPECT_STATUS(set_by_name(lib, c, "Phi[1]", 1.56), fmi2OK, "Phi[1]");
+        if (view->kind == MODEL_CONTROLLER) EXPECT_STATUS(set_by_name(lib, c, "Phi[1]", 1.56), fmi2OK, "Phi[1]");
         EXPECT_STATUS(lib->DoStep(c, 0.01, 0.1, fmi2True), fmi2Discard, "fmi2DoStep across the singularity");
         break;
     case S_TERMINATED:
@@ -180,9 +187,14 @@ static bool call(const model_view *view, int f, fmi2Component c, fmi2FMUstate ea
 {
     const fmu_lib *lib = view->lib;
     const unsigned output = view->outputs[0];
-    const unsigned input = fmu_vr(lib, view->plant ? "M_c[1]" : "Phi[1]");
-    const unsigned enumeration = fmu_vr(lib, "referenceFrame");
-    const unsigned boolean = fmu_vr(lib, view->plant ? "gravityGradient" : "feedforward");
+    /* the loop has no inputs: its Real row sets loopStep, a parameter */
+    const char *inputs[] = {[MODEL_PLANT] = "M_c[1]", [MODEL_CONTROLLER] = "Phi[1]", [MODEL_LOOP] = "loopStep"};
+    char name_buffer[FMU_NAME_CAPACITY];
+    const unsigned input = fmu_vr(lib, inputs[view->kind]);
+    const unsigned enumeration = fmu_vr(lib, part_variable(view, "plant", "referenceFrame", name_buffer));
+    const unsigned boolean = fmu_vr(lib, view->kind == MODEL_CONTROLLER ? "feedforward"
+                                                                        : part_variable(view, "plant", "gravityGradient",
+                                                                                        name_buffer));
     fmi2Real real = 0.0;
     fmi2Integer integer = 1;
     fmi2Boolean flag = fmi2False;
@@ -313,6 +325,11 @@ static void sweep(const model_view *view)
 
 /* ---------------------------------------------------------------- error paths */
 
+typedef struct {
+    const char *name;
+    double value;
+} bad_parameter;
+
 static fmi2Component ready(const model_view *view, const fmi2CallbackFunctions *callbacks, unsigned variant)
 {
     fmi2Component c = fmu_instantiate(view->lib, "abuse", callbacks, false);
@@ -360,7 +377,8 @@ static void bad_arguments(const model_view *view)
     /* NULL arguments and bad value references */
     c = ready(view, &callbacks, 1);
     const unsigned output = view->outputs[0], missing = 1000000u;
-    const unsigned integer_vr = fmu_vr(lib, "referenceFrame");
+    char name[FMU_NAME_CAPACITY];
+    const unsigned integer_vr = fmu_vr(lib, part_variable(view, "plant", "referenceFrame", name));
     fmi2Real real = 0.0;
     fmi2Integer integer = 0;
     fmi2Boolean flag = 0;
@@ -476,32 +494,45 @@ static void bad_arguments(const model_view *view)
     }
 
     /* bad parameters: fmi2ExitInitializationMode refuses them; fmi2Reset recovers */
-    const struct {
-        const char *name;
-        double value;
-    } plant_bad[] = {{"J[1,2]", 0.5}, {"J[1,1]", -1.0}, {"J[2,2]", 0.0}, {"mu", 0.0}, {"mu", -1.0}, {"R", 0.0},
+    /* the loop takes the parts' lists, prefixed, and its own */
+    const bad_parameter plant_bad[] = {{"J[1,2]", 0.5}, {"J[1,1]", -1.0}, {"J[2,2]", 0.0}, {"mu", 0.0}, {"mu", -1.0}, {"R", 0.0},
                      {"internalStep", 0.0}, {"internalStep", -1e-3}, {"internalStep", 1.5}, {"gammaMax", 0.0},
                      {"gammaMax", 1.6}, {"qNormMax", 0.0}},
       controller_bad[] = {{"tau", 0.0}, {"tau", -0.5}, {"J[3,1]", 0.2}, {"J[3,3]", -2.0}, {"mu", 0.0}, {"R", -1.0},
-                          {"gammaMax", 2.0}, {"qNormMax", -1.0}};
-    const size_t n_bad = view->plant ? sizeof plant_bad / sizeof plant_bad[0] : sizeof controller_bad / sizeof controller_bad[0];
-    for (size_t k = 0; k < n_bad; k++) {
-        const char *name = view->plant ? plant_bad[k].name : controller_bad[k].name;
-        const double value = view->plant ? plant_bad[k].value : controller_bad[k].value;
-        c = fmu_instantiate(lib, "bad", &callbacks, false);
-        EXPECT_STATUS(lib->SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), fmi2OK, "fmi2SetupExperiment");
-        EXPECT_STATUS(lib->EnterInitializationMode(c), fmi2OK, "fmi2EnterInitializationMode");
-        EXPECT_STATUS(set_by_name(lib, c, name, value), fmi2OK, name);
-        log_sink_clear(&sink);
-        EXPECT_STATUS(lib->ExitInitializationMode(c), fmi2Error, name);
-        EXPECT_TRUE(strstr(sink.last, "cannot be computed") != NULL || sink.count[fmi2Error] >= 2, name);
-        EXPECT_STATUS(lib->Reset(c), fmi2OK, "fmi2Reset");
-        EXPECT_AT_MOST(scenario_initialize(view, c, 0, 0.0), fmi2Warning, "initialisation after fmi2Reset");
-        lib->FreeInstance(c);
+                          {"gammaMax", 2.0}, {"qNormMax", -1.0}},
+      loop_bad[] = {{"loopStep", 0.0}, {"loopStep", -0.01}};
+    const struct {
+        const char *part;
+        const void *list;
+        size_t n;
+    } parts[] = {{"plant", plant_bad, sizeof plant_bad / sizeof plant_bad[0]},
+                 {"controller", controller_bad, sizeof controller_bad / sizeof controller_bad[0]},
+                 {"", loop_bad, sizeof loop_bad / sizeof loop_bad[0]}};
+    for (size_t p = 0; p < sizeof parts / sizeof parts[0]; p++) {
+        const bool own = (view->kind == MODEL_PLANT && p == 0) || (view->kind == MODEL_CONTROLLER && p == 1);
+        if (!own && view->kind != MODEL_LOOP) continue;
+        for (size_t k = 0; k < parts[p].n; k++) {
+            const bad_parameter *bad = (const bad_parameter *)parts[p].list + k;
+            if (*parts[p].part) {
+                part_variable(view, parts[p].part, bad->name, name);
+            } else {
+                snprintf(name, sizeof name, "%s", bad->name);
+            }
+            c = fmu_instantiate(lib, "bad", &callbacks, false);
+            EXPECT_STATUS(lib->SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), fmi2OK, "fmi2SetupExperiment");
+            EXPECT_STATUS(lib->EnterInitializationMode(c), fmi2OK, "fmi2EnterInitializationMode");
+            EXPECT_STATUS(set_by_name(lib, c, name, bad->value), fmi2OK, name);
+            log_sink_clear(&sink);
+            EXPECT_STATUS(lib->ExitInitializationMode(c), fmi2Error, name);
+            EXPECT_TRUE(strstr(sink.last, "cannot be computed") != NULL || sink.count[fmi2Error] >= 2, name);
+            EXPECT_STATUS(lib->Reset(c), fmi2OK, "fmi2Reset");
+            EXPECT_AT_MOST(scenario_initialize(view, c, 0, 0.0), fmi2Warning, "initialisation after fmi2Reset");
+            lib->FreeInstance(c);
+        }
     }
 
     /* a communication step needing more internal steps than the plant allows */
-    if (view->plant) {
+    if (view->kind == MODEL_PLANT) {
         c = fmu_instantiate(lib, "long", &callbacks, false);
         EXPECT_STATUS(set_by_name(lib, c, "internalStep", 1e-6), fmi2OK, "internalStep");
         EXPECT_STATUS(lib->SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), fmi2OK, "fmi2SetupExperiment");
@@ -588,19 +619,29 @@ static void bad_states(const model_view *view, const model_view *other)
     lib->FreeInstance(c);
 }
 
+/* The first of the other views that is another model (a flavour of the same one shares its states), or NULL. */
+static const model_view *other_model(const model_view *views, int n, int i)
+{
+    for (int k = 1; k < n; k++) {
+        const model_view *other = &views[(i + k) % n];
+        if (other->kind != views[i].kind) return other;
+    }
+    return NULL;
+}
+
 int main(int argc, char **argv)
 {
     const unsigned long cycles = option_value(argc, argv, "--cycles", 1000);
     const unsigned long steps = option_value(argc, argv, "--steps", 1000);
     const int abuse = !option_flag(argc, argv, "--no-abuse");
-    const char *folders[2];
-    const int n = positional(argc, argv, folders, 2);
+    const char *folders[MAX_FOLDERS];
+    const int n = positional(argc, argv, folders, MAX_FOLDERS);
     if (n == 0) {
-        fprintf(stderr, "usage: %s [--cycles N] [--steps M] [--no-abuse] FMU_FOLDER [FMU_FOLDER]\n", argv[0]);
+        fprintf(stderr, "usage: %s [--cycles N] [--steps M] [--no-abuse] FMU_FOLDER...\n", argv[0]);
         return 2;
     }
-    static fmu_lib libs[2];
-    model_view views[2];
+    static fmu_lib libs[MAX_FOLDERS];
+    model_view views[MAX_FOLDERS];
     for (int i = 0; i < n; i++) {
         if (!fmu_load(&libs[i], folders[i]) || !view_init(&views[i], &libs[i])) {
             fprintf(stderr, "cannot load %s\n", folders[i]);
@@ -613,7 +654,7 @@ int main(int argc, char **argv)
         if (abuse) {
             sweep(&views[i]);
             bad_arguments(&views[i]);
-            bad_states(&views[i], n == 2 ? &views[1 - i] : NULL);
+            bad_states(&views[i], other_model(views, n, i));
         }
         printf("fmu_cycles: %s: %lu cycles x %lu steps%s: %s\n", libs[i].identifier, cycles, steps,
                abuse ? " + every function in every state + error paths" : "",

@@ -142,16 +142,16 @@ int main(int argc, char **argv)
     const unsigned threads = (unsigned)option_value(argc, argv, "--threads", 8);
     const unsigned steps = (unsigned)option_value(argc, argv, "--steps", 1000);
     const unsigned rounds = (unsigned)option_value(argc, argv, "--rounds", 3);
-    const char *folders[2];
-    const int n = positional(argc, argv, folders, 2);
+    const char *folders[MAX_FOLDERS];
+    const int n = positional(argc, argv, folders, MAX_FOLDERS);
     if (n == 0 || threads == 0) {
-        fprintf(stderr, "usage: %s [--threads N] [--steps M] [--rounds R] FMU_FOLDER [FMU_FOLDER]\n", argv[0]);
+        fprintf(stderr, "usage: %s [--threads N] [--steps M] [--rounds R] FMU_FOLDER...\n", argv[0]);
         return 2;
     }
-    static fmu_lib libs[2];
-    model_view views[2];
-    run *serial[2], *threaded[2];
-    unsigned counts[2];
+    static fmu_lib libs[MAX_FOLDERS];
+    model_view views[MAX_FOLDERS];
+    run *serial[MAX_FOLDERS], *threaded[MAX_FOLDERS];
+    unsigned counts[MAX_FOLDERS];
     for (int i = 0; i < n; i++) {
         if (!fmu_load(&libs[i], folders[i]) || !view_init(&views[i], &libs[i])) return 2;
         counts[i] = threads;
@@ -169,12 +169,12 @@ int main(int argc, char **argv)
         printf("fmu_threads: %s: %u threads x %u steps, %u rounds: %s\n", libs[i].identifier, threads, steps,
                rounds, mismatches ? "MISMATCH" : "bit-identical to the serial runs");
     }
-    if (n == 2) {
+    if (n > 1) {
         for (int i = 0; i < n; i++) threaded[i] = make_runs(&views[i], threads, steps);
         run_threaded(threaded, counts, n);
         unsigned mixed = 0;
         for (int i = 0; i < n; i++) mixed += compare("mixed", serial[i], threaded[i], threads);
-        printf("fmu_threads: both FMUs at once, %u threads: %s\n", 2 * threads,
+        printf("fmu_threads: all %d FMUs at once, %u threads: %s\n", n, n * threads,
                mixed ? "MISMATCH" : "bit-identical to the serial runs");
         mismatches += mixed;
         for (int i = 0; i < n; i++) free_runs(threaded[i], threads);

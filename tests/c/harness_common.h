@@ -10,6 +10,9 @@
 
 extern unsigned harness_failures;
 
+/* FMU folders a harness takes: plant, controller, and the loop in both flavours */
+enum { MAX_FOLDERS = 4 };
+
 /* Records a failure (printed) when `status` is worse than `worst_allowed`. */
 #define EXPECT_AT_MOST(status, worst_allowed, what)                                                     \
     do {                                                                                                \

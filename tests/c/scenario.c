@@ -9,8 +9,12 @@ bool view_init(model_view *view, const fmu_lib *lib)
     memset(view, 0, sizeof *view);
     view->lib = lib;
     if (fmu_is(lib, "SpacecraftPlant")) {
-        view->plant = true;
-    } else if (!fmu_is(lib, "AttitudeController")) {
+        view->kind = MODEL_PLANT;
+    } else if (fmu_is(lib, "AttitudeController")) {
+        view->kind = MODEL_CONTROLLER;
+    } else if (fmu_is(lib, "AttitudeLoop")) {
+        view->kind = MODEL_LOOP;
+    } else {
         return false;
     }
     for (size_t i = 0; i < lib->n_vars && view->n_outputs < SCENARIO_MAX_OUTPUTS; i++) {
@@ -40,74 +44,111 @@ fmi2Status set_by_name(const fmu_lib *lib, fmi2Component c, const char *name, do
     return lib->SetInteger(c, &v->vr, 1, &i);
 }
 
-static fmi2Status set_vector(const fmu_lib *lib, fmi2Component c, const char *name, const double *values, int n)
+const char *part_variable(const model_view *view, const char *part, const char *name, char *buffer)
+{
+    if (view->kind == MODEL_LOOP) {
+        snprintf(buffer, FMU_NAME_CAPACITY, "%s.%s", part, name);
+    } else {
+        snprintf(buffer, FMU_NAME_CAPACITY, "%s", name);
+    }
+    return buffer;
+}
+
+/* A parameter of the part whose variables start with `prefix` ("" in the part's own FMU). */
+static fmi2Status set_part(const fmu_lib *lib, fmi2Component c, const char *prefix, const char *name, double value)
+{
+    char qualified[FMU_NAME_CAPACITY];
+    snprintf(qualified, sizeof qualified, "%s%s", prefix, name);
+    return set_by_name(lib, c, qualified, value);
+}
+
+static fmi2Status set_vector(const fmu_lib *lib, fmi2Component c, const char *prefix, const char *name,
+                             const double *values, int n)
 {
     fmi2Status status = fmi2OK;
     char element[FMU_NAME_CAPACITY];
     for (int i = 0; i < n; i++) {
-        snprintf(element, sizeof element, "%s[%d]", name, i + 1);
+        snprintf(element, sizeof element, "%s%s[%d]", prefix, name, i + 1);
         status = worse(status, set_by_name(lib, c, element, values[i]));
     }
     return status;
 }
 
-static fmi2Status set_inertia(const fmu_lib *lib, fmi2Component c, double scale)
+static fmi2Status set_inertia(const fmu_lib *lib, fmi2Component c, const char *prefix, double scale)
 {
     const double j[3][3] = {{3.0, 0.1, 0.05}, {0.1, 2.0, 0.02}, {0.05, 0.02, 1.5}};
     fmi2Status status = fmi2OK;
     char element[FMU_NAME_CAPACITY];
     for (int r = 0; r < 3; r++) {
         for (int k = 0; k < 3; k++) {
-            snprintf(element, sizeof element, "J[%d,%d]", r + 1, k + 1);
+            snprintf(element, sizeof element, "%sJ[%d,%d]", prefix, r + 1, k + 1);
             status = worse(status, set_by_name(lib, c, element, scale * j[r][k]));
         }
     }
     return status;
 }
 
+/* What both parts share: the inertia and the reference frame. */
+static fmi2Status common_parameters(const fmu_lib *lib, fmi2Component c, const char *prefix, unsigned variant)
+{
+    const int frame = 1 + (int)((variant / 4) % 2);
+    const fmi2Status status = set_inertia(lib, c, prefix, 1.0 + 0.1 * (variant % 5));
+    return worse(status, set_part(lib, c, prefix, "referenceFrame", frame));
+}
+
+static fmi2Status plant_parameters(const fmu_lib *lib, fmi2Component c, const char *prefix, unsigned variant)
+{
+    const double phi[3] = {0.1, 0.2, -0.3};
+    const double lambda[4] = {0.9, 0.1, -0.2, 0.3}; /* not unit: the FMU normalises it (a warning) */
+    const double q[3] = {0.05, -0.1, 0.2};
+    const double sigma[3] = {0.3, 0.2, -0.4};
+    const double omega[3] = {0.01 + 0.001 * (variant % 7), -0.02, 0.015};
+    fmi2Status status = common_parameters(lib, c, prefix, variant);
+    status = worse(status, set_part(lib, c, prefix, "parameterization", 1 + (int)(variant % 4)));
+    status = worse(status, set_part(lib, c, prefix, "gravityGradient", (variant / 8) % 2 == 0));
+    status = worse(status, set_vector(lib, c, prefix, "Phi_start", phi, 3));
+    status = worse(status, set_vector(lib, c, prefix, "Lambda_start", lambda, 4));
+    status = worse(status, set_vector(lib, c, prefix, "q_start", q, 3));
+    status = worse(status, set_vector(lib, c, prefix, "sigma_start", sigma, 3));
+    status = worse(status, set_vector(lib, c, prefix, "omega_start", omega, 3));
+    return worse(status, set_part(lib, c, prefix, "internalStep", 1e-3));
+}
+
+static fmi2Status controller_parameters(const fmu_lib *lib, fmi2Component c, const char *prefix, unsigned variant)
+{
+    const double phi_target[3] = {0.0873, 0.05, -0.1};
+    const double lambda_target[4] = {0.99, 0.05, 0.1, -0.05};
+    const double q_target[3] = {0.1, 0.0, -0.05};
+    const double sigma_target[3] = {-0.1, 0.2, 0.05};
+    const double amplitude[3] = {0.0, 0.436, 0.262};
+    const double period[3] = {1.0, 200.0, 100.0};
+    const double phase[3] = {0.0, 1.5708, 0.0};
+    fmi2Status status = common_parameters(lib, c, prefix, variant);
+    status = worse(status, set_part(lib, c, prefix, "law", 1 + (int)(variant % 4)));
+    status = worse(status, set_part(lib, c, prefix, "tau", 0.5 + 0.25 * (variant % 3)));
+    status = worse(status, set_part(lib, c, prefix, "feedforward", variant % 3 != 0));
+    status = worse(status, set_part(lib, c, prefix, "compensateGravityGradient", variant % 2));
+    status = worse(status, set_part(lib, c, prefix, "program", (variant / 2) % 2));
+    status = worse(status, set_vector(lib, c, prefix, "Phi_target", phi_target, 3));
+    status = worse(status, set_vector(lib, c, prefix, "Lambda_target", lambda_target, 4));
+    status = worse(status, set_vector(lib, c, prefix, "q_target", q_target, 3));
+    status = worse(status, set_vector(lib, c, prefix, "sigma_target", sigma_target, 3));
+    status = worse(status, set_vector(lib, c, prefix, "Phi_amplitude", amplitude, 3));
+    status = worse(status, set_vector(lib, c, prefix, "Phi_period", period, 3));
+    return worse(status, set_vector(lib, c, prefix, "Phi_phase", phase, 3));
+}
+
 fmi2Status scenario_parameters(const model_view *view, fmi2Component c, unsigned variant)
 {
-    const fmu_lib *lib = view->lib;
-    const int set = 1 + (int)(variant % 4);
-    const int frame = 1 + (int)((variant / 4) % 2);
-    fmi2Status status = set_inertia(lib, c, 1.0 + 0.1 * (variant % 5));
-    status = worse(status, set_by_name(lib, c, "referenceFrame", frame));
-    if (view->plant) {
-        const double phi[3] = {0.1, 0.2, -0.3};
-        const double lambda[4] = {0.9, 0.1, -0.2, 0.3}; /* not unit: the FMU normalises it (a warning) */
-        const double q[3] = {0.05, -0.1, 0.2};
-        const double sigma[3] = {0.3, 0.2, -0.4};
-        const double omega[3] = {0.01 + 0.001 * (variant % 7), -0.02, 0.015};
-        status = worse(status, set_by_name(lib, c, "parameterization", set));
-        status = worse(status, set_by_name(lib, c, "gravityGradient", (variant / 8) % 2 == 0));
-        status = worse(status, set_vector(lib, c, "Phi_start", phi, 3));
-        status = worse(status, set_vector(lib, c, "Lambda_start", lambda, 4));
-        status = worse(status, set_vector(lib, c, "q_start", q, 3));
-        status = worse(status, set_vector(lib, c, "sigma_start", sigma, 3));
-        status = worse(status, set_vector(lib, c, "omega_start", omega, 3));
-        status = worse(status, set_by_name(lib, c, "internalStep", 1e-3));
-    } else {
-        const double phi_target[3] = {0.0873, 0.05, -0.1};
-        const double lambda_target[4] = {0.99, 0.05, 0.1, -0.05};
-        const double q_target[3] = {0.1, 0.0, -0.05};
-        const double sigma_target[3] = {-0.1, 0.2, 0.05};
-        const double amplitude[3] = {0.0, 0.436, 0.262};
-        const double period[3] = {1.0, 200.0, 100.0};
-        const double phase[3] = {0.0, 1.5708, 0.0};
-        status = worse(status, set_by_name(lib, c, "law", set));
-        status = worse(status, set_by_name(lib, c, "tau", 0.5 + 0.25 * (variant % 3)));
-        status = worse(status, set_by_name(lib, c, "feedforward", variant % 3 != 0));
-        status = worse(status, set_by_name(lib, c, "compensateGravityGradient", variant % 2));
-        status = worse(status, set_by_name(lib, c, "program", (variant / 2) % 2));
-        status = worse(status, set_vector(lib, c, "Phi_target", phi_target, 3));
-        status = worse(status, set_vector(lib, c, "Lambda_target", lambda_target, 4));
-        status = worse(status, set_vector(lib, c, "q_target", q_target, 3));
-        status = worse(status, set_vector(lib, c, "sigma_target", sigma_target, 3));
-        status = worse(status, set_vector(lib, c, "Phi_amplitude", amplitude, 3));
-        status = worse(status, set_vector(lib, c, "Phi_period", period, 3));
-        status = worse(status, set_vector(lib, c, "Phi_phase", phase, 3));
+    switch (view->kind) {
+    case MODEL_PLANT: return plant_parameters(view->lib, c, "", variant);
+    case MODEL_CONTROLLER: return controller_parameters(view->lib, c, "", variant);
+    case MODEL_LOOP: break;
     }
-    return status;
+    /* the loop: both parts, and one or two sub-steps per communication step */
+    const fmi2Status status = worse(plant_parameters(view->lib, c, "plant.", variant),
+                                    controller_parameters(view->lib, c, "controller.", variant));
+    return worse(status, set_by_name(view->lib, c, "loopStep", variant % 2 ? SCENARIO_STEP : SCENARIO_STEP / 2));
 }
 
 static void quaternion_multiply(const double a[4], const double b[4], double out[4])
@@ -122,9 +163,10 @@ fmi2Status scenario_inputs(const model_view *view, fmi2Component c, unsigned var
 {
     const fmu_lib *lib = view->lib;
     const double k = 1.0 + 0.1 * (variant % 3);
-    if (view->plant) {
+    if (view->kind == MODEL_LOOP) return fmi2OK; /* no inputs: the parts are connected inside */
+    if (view->kind == MODEL_PLANT) {
         const double torque[3] = {0.01 * sin(0.5 * k * time), 0.01 * cos(0.3 * time), -0.005 * sin(0.7 * time + 1.0)};
-        return set_vector(lib, c, "M_c", torque, 3);
+        return set_vector(lib, c, "", "M_c", torque, 3);
     }
     /* a smooth measured motion, given consistently in all four sets */
     const double phi[3] = {0.1 * sin(0.3 * k * time), 0.2 * cos(0.2 * time), 0.3 * sin(0.1 * time)};
@@ -139,11 +181,11 @@ fmi2Status scenario_inputs(const model_view *view, fmi2Component c, unsigned var
         sigma[i] = lambda[i + 1] / (1.0 + lambda[0]);
     }
     const double omega[3] = {0.03 * cos(0.3 * k * time), -0.04 * sin(0.2 * time), 0.03 * cos(0.1 * time)};
-    fmi2Status status = set_vector(lib, c, "Phi", phi, 3);
-    status = worse(status, set_vector(lib, c, "Lambda", lambda, 4));
-    status = worse(status, set_vector(lib, c, "q", q, 3));
-    status = worse(status, set_vector(lib, c, "sigma", sigma, 3));
-    return worse(status, set_vector(lib, c, "omega", omega, 3));
+    fmi2Status status = set_vector(lib, c, "", "Phi", phi, 3);
+    status = worse(status, set_vector(lib, c, "", "Lambda", lambda, 4));
+    status = worse(status, set_vector(lib, c, "", "q", q, 3));
+    status = worse(status, set_vector(lib, c, "", "sigma", sigma, 3));
+    return worse(status, set_vector(lib, c, "", "omega", omega, 3));
 }
 
 fmi2Status scenario_initialize(const model_view *view, fmi2Component c, unsigned variant, double stop_time)
