@@ -82,7 +82,7 @@ static void free_instance(session *s)
 static void step(session *s, double t, double h)
 {
     const fmu_lib *lib = &s->f->lib;
-    if (s->f->view.plant && isfinite(h) && h > 0.0 && !(h / fabs(s->internal_step) <= 2e4)) return;
+    if (s->f->view.kind == MODEL_PLANT && isfinite(h) && h > 0.0 && !(h / fabs(s->internal_step) <= 2e4)) return;
     begin_call(s);
     const fmi2Status status = lib->DoStep(s->c, t, h, fmi2False);
     check(s, "fmi2DoStep", status);

@@ -12,6 +12,9 @@
 #ifndef CONTROLLER_FMU_FOLDER
 #define CONTROLLER_FMU_FOLDER "AttitudeController/fmu"
 #endif
+#ifndef LOOP_FMU_FOLDER
+#define LOOP_FMU_FOLDER "AttitudeLoop/fmu"
+#endif
 
 static void load(fuzz_fmu *f, const char *variable, const char *fallback)
 {
@@ -26,18 +29,21 @@ static void load(fuzz_fmu *f, const char *variable, const char *fallback)
         if (v->type == 'I' || v->type == 'E') f->integer_vrs[f->n_integer++] = v->vr;
         if (v->type == 'B') f->boolean_vrs[f->n_boolean++] = v->vr;
     }
-    const fmu_var *step = fmu_find(&f->lib, "internalStep");
+    const fmu_var *step = fmu_find(&f->lib, f->view.kind == MODEL_LOOP ? "plant.internalStep" : "internalStep");
     f->default_internal_step = step ? step->start : 0.0;
     f->internal_step_vr = step ? step->vr : ~0u;
+    const fmu_var *loop_step = fmu_find(&f->lib, "loopStep");
+    f->loop_step_vr = loop_step ? loop_step->vr : ~0u;
 }
 
 fuzz_fmu *fuzz_fmus(void)
 {
-    static fuzz_fmu fmus[2];
+    static fuzz_fmu fmus[FUZZ_FMU_COUNT];
     static int loaded = 0;
     if (!loaded) {
-        load(&fmus[0], "FUZZ_PLANT_FMU", PLANT_FMU_FOLDER);
-        load(&fmus[1], "FUZZ_CONTROLLER_FMU", CONTROLLER_FMU_FOLDER);
+        load(&fmus[FUZZ_PLANT], "FUZZ_PLANT_FMU", PLANT_FMU_FOLDER);
+        load(&fmus[FUZZ_CONTROLLER], "FUZZ_CONTROLLER_FMU", CONTROLLER_FMU_FOLDER);
+        load(&fmus[FUZZ_LOOP], "FUZZ_LOOP_FMU", LOOP_FMU_FOLDER);
         loaded = 1;
     }
     return fmus;
@@ -113,7 +119,7 @@ int blob_checksum(const uint8_t *blob, size_t size, uint64_t *checksum)
     return 1;
 }
 
-/* Load both FMUs before fuzzing starts, so that libFuzzer registers the
+/* Load the FMUs before fuzzing starts, so that libFuzzer registers the
  * coverage counters of their binaries with those of the target. */
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerInitialize(int *argc, char ***argv)

@@ -13,11 +13,14 @@ typedef struct {
     unsigned real_vrs[FMU_MAX_VARIABLES], integer_vrs[FMU_MAX_VARIABLES], boolean_vrs[FMU_MAX_VARIABLES];
     size_t n_real, n_integer, n_boolean;
     double default_internal_step; /* s; 0 for the controller */
-    unsigned internal_step_vr;
+    unsigned internal_step_vr;    /* the plant's internalStep ("plant.internalStep" in the loop) */
+    unsigned loop_step_vr;        /* the loop's loopStep; ~0u in the parts' own FMUs */
 } fuzz_fmu;
 
-/* The two FMUs, loaded on first use from $FUZZ_PLANT_FMU and
- * $FUZZ_CONTROLLER_FMU or the build's staged folders. [0] plant, [1] controller. */
+enum { FUZZ_PLANT, FUZZ_CONTROLLER, FUZZ_LOOP, FUZZ_FMU_COUNT };
+
+/* The three FMUs, loaded on first use from $FUZZ_PLANT_FMU, $FUZZ_CONTROLLER_FMU
+ * and $FUZZ_LOOP_FMU or the build's staged folders, indexed by FUZZ_PLANT... */
 fuzz_fmu *fuzz_fmus(void);
 
 typedef struct {

@@ -2,11 +2,12 @@
  *
  * Input: byte 0 = flags, byte 1 = the state the instance is in before the
  * call, the rest = the blob given to fmi2DeSerializeFMUstate.
- *   flags bit 0    the FMU: 0 SpacecraftPlant, 1 AttitudeController
+ *   flags bit 0    the FMU: 0 SpacecraftPlant, 1 AttitudeController (unless bit 5)
  *   flags bit 1    write this FMU's GUID into the blob
  *   flags bit 2    write the right magic and format version
  *   flags bit 3    write the right data size and pad / cut the blob to this FMU's size
  *   flags bit 4    recompute the checksum (last, over the repaired blob)
+ *   flags bit 5    the FMU is AttitudeLoop (the closed loop, both parts' data in one state)
  * Without repairs the refusal paths are fuzzed; with them the contents of
  * accepted states (any bytes in the model data, time, state machine state).
  *
@@ -52,11 +53,13 @@ static void exercise(const fuzz_fmu *f, fmi2Component c, log_sink *sink)
     const fmi2Status status = lib->GetRealStatus(c, fmi2LastSuccessfulTime, &time);
     fuzz_check("fmi2GetRealStatus", status, sink);
     if (status != fmi2OK) return;
-    /* a step, unless the restored internal step would make it needlessly long */
-    double internal_step = 0.0;
-    if (f->view.plant) {
-        fmi2Status got = lib->GetReal(c, &f->internal_step_vr, 1, &internal_step);
-        if (got > fmi2Warning || !(0.01 / fabs(internal_step) <= 2e4)) return;
+    /* a step, unless the restored internal step or loop step would make it needlessly long */
+    const unsigned steps[] = {f->internal_step_vr, f->loop_step_vr};
+    for (int k = 0; k < 2; k++) {
+        double step_size = 0.0;
+        if (steps[k] == ~0u) continue;
+        const fmi2Status got = lib->GetReal(c, &steps[k], 1, &step_size);
+        if (got > fmi2Warning || !(0.01 / fabs(step_size) <= 2e4)) return;
     }
     log_sink_clear(sink);
     fuzz_check("fmi2DoStep", lib->DoStep(c, time, 0.01, fmi2True), sink);
@@ -68,7 +71,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size < 2) return 0;
     const uint8_t flags = data[0], which = data[1];
-    const fuzz_fmu *f = &fuzz_fmus()[flags & 1];
+    const fuzz_fmu *f = &fuzz_fmus()[flags & 32 ? FUZZ_LOOP : flags & 1];
     const fmu_lib *lib = &f->lib;
     log_sink sink = {0};
     log_sink_clear(&sink);

@@ -3,8 +3,9 @@
 
     .venv/bin/python tests/c/make_corpus.py
 
-fuzz_state/: serialized states of both FMUs in every reachable state, raw
-and with all repair flags set (see fuzz_state.c); fuzz_calls/: call
+fuzz_state/: serialized states of the plant, the controller and the loop
+(AttitudeLoop, flag bit 5) in every reachable state, raw and with all repair
+flags set (see fuzz_state.c); fuzz_calls/: call
 sequences that reach every state, save and restore states, and cross the
 singularities (opcodes of fuzz_calls.c). The seeds only speed the fuzzer up:
 a seed that no longer matches the FMUs (a changed interface) is still a
@@ -17,7 +18,9 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE.parents[1]))
 
-from fmu_fixtures import MODELS, Instance, description  # noqa: E402
+from fmu_fixtures import LOOP, MODELS, Instance, description  # noqa: E402
+
+LOOP_FLAG = 0x20  # fuzz_state.c: flags bit 5
 
 CORPUS = HERE / "corpus"
 
@@ -53,12 +56,14 @@ def blob(model, state):
 def main():
     (CORPUS / "fuzz_state").mkdir(parents=True, exist_ok=True)
     (CORPUS / "fuzz_calls").mkdir(parents=True, exist_ok=True)
-    for number, model in enumerate(MODELS):
+    for number, model in [*enumerate(MODELS), (LOOP_FLAG, LOOP)]:
         for state in range(4):
             data = blob(model, state)
             for flags in (0, 0x1E):
                 seed = bytes([number | flags, state]) + data
-                (CORPUS / "fuzz_state" / f"{model}-state{state}-flags{flags:02x}").write_bytes(seed)
+                (CORPUS / "fuzz_state" / f"{model}-state{state}-flags{(number & LOOP_FLAG) | flags:02x}").write_bytes(seed)
+        if model == LOOP:
+            continue
         ops = {
             "run": [INITIALIZE, STEP, 0, STEP, 1, GET_REAL, GET_INTEGER, GET_BOOLEAN, STATUS, 2, TERMINATE],
             "states": [INITIALIZE, STEP, 0, GET_STATE, 0, STEP, 1, GET_REAL, SET_STATE, 0, SERIALIZE, 0,
