@@ -10,6 +10,8 @@
   the pieces, through fmpy: FMU2Slave() + freeLibrary(), instantiate() +
   fmi2FreeInstance, reset()
   C (bench/c harness): fmi2Instantiate + fmi2FreeInstance against fmi2Reset, both FMUs
+  the share of a real run: the per-run setup of either kind against a whole run of the
+  batch benchmark (paper-tracking cut to 100 s, 10 000 steps) and of the full scenario (400 s)
 
     python bench/bench_reset.py [--runs N]
 """
@@ -57,6 +59,7 @@ def main():
             master.run(stop_time=h)
         fresh = per_call(new_instances, n)
         reused = per_call(lambda: master.run(stop_time=h), n)
+        real_runs = {stop: per_call(lambda: master.run(stop_time=stop), 3)[0] for stop in (100.0, 400.0)}
         model = master.models["plant"]
 
         def load():
@@ -92,6 +95,10 @@ def main():
     print(f"  kept instances (fmi2Reset)    {reused[0]:8.1f} / {reused[1]:8.1f} µs")
     print(f"  ratio new / reset             {fresh[0] / reused[0]:8.2f}x best, "
           f"{fresh[1] / reused[1]:.2f}x median")
+    print("share of a real run (best of 3 whole runs, the setup above included once):")
+    for stop, whole in real_runs.items():
+        print(f"  a run of {stop:g} s ({round(stop / h)} steps) {whole / 1e3:8.1f} ms: new instances would add "
+              f"{(fresh[0] - reused[0]) / whole:.1%} to it; fmi2Reset's setup is {reused[0] / whole:.2%} of it")
     print("pieces through fmpy, the plant (best / median):")
     print(f"  FMU2Slave() + freeLibrary()   {loading[0]:8.1f} / {loading[1]:8.1f} µs")
     print(f"  instantiate() + fmi2FreeInstance {instantiating[0]:5.1f} / "
