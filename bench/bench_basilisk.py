@@ -18,7 +18,8 @@ Both integrate with Basilisk's default fixed-step RK4: the dynamics task runs at
 (our plant's internalStep), the controller at H, so the torque is held over each
 communication step as in the co-simulation. Timed: ExecuteSimulation (the initialisation
 apart), per communication step. Ours: Master.run of the scenario, timed the same way in
-the same process. Target: ours >= 2x faster per step.
+the same process. Target: ours >= 2x faster per step than bsk + Python law, the like-for-
+like comparison; bsk + C modules is printed for reference, with no target.
 
     python bench/bench_basilisk.py [--repeats N] [--stop-fraction F]
 """
@@ -234,10 +235,11 @@ def main():
             print(f"  {label:<20} {best / steps * 1e6:9.2f} µs/step (median "
                   f"{median / steps * 1e6:.2f})")
         base = ours["ours, Master.run"][0]
-        for label, (best, _) in theirs.items():
-            ratio = best / base
-            print(f"  ours (Master.run) {ratio:.1f}x faster than {label}: "
-                  f"{'meets' if ratio >= TARGET else 'misses'} the {TARGET:g}x target")
+        ratio = theirs["bsk + Python law"][0] / base
+        print(f"  ours (Master.run) {ratio:.1f}x faster than bsk + Python law (the same law): "
+              f"{'meets' if ratio >= TARGET else 'misses'} the {TARGET:g}x target")
+        print(f"  ours (Master.run) {theirs['bsk + C modules'][0] / base:.1f}x faster than bsk + C modules "
+              "(reference only: an MRP PD law to a fixed inertial target, the orbit integrated)")
 
 
 if __name__ == "__main__":
