@@ -19,7 +19,7 @@ import pytest
 from fmpy.util import read_csv
 from scipy.spatial.transform import Rotation
 
-from orchestration import SimulationStopped, simulate
+from orchestration import SimulationStopped, load_scenario, simulate
 
 REFERENCE = Path(__file__).parent / "reference"
 SCENARIOS = ["paper-tracking", "paper-tracking-full", "problem1-euler", "problem2-rodrigues",
@@ -37,6 +37,14 @@ def run(scenario, **options):
         return simulate(scenario, **options).values
     except SimulationStopped as stopped:
         return stopped.result.values
+
+
+def completed_run(scenario, stop_time=None, **options):
+    """The recorded values of a run that must reach its stop time: a discard fails the test."""
+    values = simulate(scenario, stop_time=stop_time, **options).values
+    expected = load_scenario(scenario).stop_time if stop_time is None else stop_time
+    assert values["time"][-1] == pytest.approx(expected, abs=1e-9), "the run stopped early"
+    return values
 
 
 def quaternions(values):
@@ -90,7 +98,7 @@ def test_error_against_the_continuous_loop_shrinks_linearly_with_the_step(scenar
 
 
 def required_rate_at_start(scenario):
-    first = run(scenario, stop_time=0.01, step_size=0.01, record_interval=1)[0]
+    first = completed_run(scenario, stop_time=0.01, step_size=0.01, record_interval=1)[0]
     return np.array([first[f"omega_c[{i}]"] for i in range(1, 4)])
 
 
@@ -104,8 +112,8 @@ SMALL_STEP = 2e-4  # s: the zero-order hold's departure from the law is O(H)
 @pytest.mark.parametrize("scenario", ["problem1-euler", "problem2-rodrigues", "problem2-mrp"])
 def test_kinematic_lyapunov_function_decays_exactly_exponentially(scenario):
     tau = TAU[scenario]
-    values = run(scenario, stop_time=tau, step_size=SMALL_STEP, record_interval=500,
-                 parameters=starting_at(required_rate_at_start(scenario)))
+    values = completed_run(scenario, stop_time=tau, step_size=SMALL_STEP, record_interval=500,
+                           parameters=starting_at(required_rate_at_start(scenario)))
     decay = values["V_c"] / values["V_c"][0]
     assert np.max(np.abs(decay / np.exp(-values["time"] / tau) - 1.0)) < 1e-6
 
@@ -119,6 +127,7 @@ def test_dynamic_lyapunov_functions_decay_at_twice_the_rate(scenario):
     result = simulate(scenario, stop_time=tau, step_size=SMALL_STEP, record_interval=500,
                       parameters=starting_at(rate))
     values = result.values
+    assert values["time"][-1] == pytest.approx(tau, abs=1e-9), "the run stopped early"
     inertia = np.array([[result.parameters[f"controller.J[{i},{j}]"] for j in (1, 2, 3)] for i in (1, 2, 3)])
     rate_error = (np.column_stack([values[f"omega[{i}]"] for i in (1, 2, 3)])
                   - np.column_stack([values[f"omega_c[{i}]"] for i in (1, 2, 3)]))
@@ -144,7 +153,7 @@ def test_quaternion_kinematic_lyapunov_function_follows_the_logistic_law():
     scenario = "problem2-quaternion"
     tau = TAU[scenario]
     start = starting_at(required_rate_at_start(scenario))
-    coarse, fine = (run(scenario, stop_time=2.0 * tau, step_size=step, record_interval=round(0.5 / step),
+    coarse, fine = (completed_run(scenario, stop_time=2.0 * tau, step_size=step, record_interval=round(0.5 / step),
                         parameters=start) for step in (1e-3, 5e-4))
     assert np.array_equal(coarse["time"], fine["time"])
     expected = logistic(fine["V_c"][0], fine["time"], tau)
@@ -156,8 +165,8 @@ def test_quaternion_kinematic_lyapunov_function_follows_the_logistic_law():
 
 def test_quaternion_kinematic_lyapunov_function_decreases_monotonically():
     scenario = "problem2-quaternion"
-    values = run(scenario, step_size=0.01, record_interval=10,
-                 parameters=starting_at(required_rate_at_start(scenario)))
+    values = completed_run(scenario, step_size=0.01, record_interval=10,
+                           parameters=starting_at(required_rate_at_start(scenario)))
     assert values["V_c"][0] > 1.0  # 160 deg away
     above_rounding = values["V_c"][:-1] > 1e-24  # |Lambda - Lambda_S| above 1e-12
     assert np.count_nonzero(above_rounding) > 1000

@@ -35,15 +35,15 @@ void attitude_convert(const attitude_parameterization *from, const double p_in[]
     to->from_quaternion(lambda, p_out);
 }
 
-/* 2 atan2(|v|, |s|) of conj(a) b = (s, v): well conditioned at every angle,
- * where 2 acos(s / |a||b|) turns the last bit of s into 1e-12 rad near 0. */
 double quaternion_angle_between(const double a[4], const double b[4])
 {
-    const double scalar = a[0] * b[0] + vec3_dot(&a[1], &b[1]);
-    double vector[3];
-    vec3_cross(&a[1], &b[1], vector);
-    for (int i = 0; i < 3; i++) vector[i] = a[0] * b[i + 1] - b[0] * a[i + 1] - vector[i];
-    return 2.0 * atan2(sqrt(vec3_dot(vector, vector)), fabs(scalar));
+    /* the error quaternion a* (x) b; its angle 2 atan2(|vector part|, |scalar part|)
+     * keeps full relative precision near 0 and pi, where 2 acos(|a . b|) loses it;
+     * no normalisation is needed: atan2 takes the ratio */
+    const double a_conjugate[4] = {a[0], -a[1], -a[2], -a[3]};
+    double error[4];
+    quaternion_multiply(a_conjugate, b, error);
+    return 2.0 * atan2(sqrt(vec3_dot(&error[1], &error[1])), fabs(error[0]));
 }
 
 void quaternion_multiply(const double a[4], const double b[4], double out[4])
