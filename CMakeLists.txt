@@ -45,19 +45,22 @@ endif()
 
 set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 file(GLOB ATTITUDE_SOURCES CONFIGURE_DEPENDS ${SRC}/attitude/*.c ${SRC}/spacecraft/*.c)
+# the standard-neutral core (src/fmu) and the FMI 2.0 entry points on it (src/fmi2)
 set(FMI2_LAYER_SOURCES
-    ${SRC}/fmi2/fmi2_functions.c ${SRC}/fmi2/fmu_state.c ${SRC}/fmi2/instance.c
-    ${SRC}/fmi2/log_categories.c ${SRC}/fmi2/variable_access.c)
-set(COMMON_INCLUDES ${SRC}/fmi2 ${SRC}/attitude ${SRC}/spacecraft)
+    ${SRC}/fmu/continuous_states.c ${SRC}/fmu/instance.c ${SRC}/fmu/log_categories.c ${SRC}/fmu/state_blob.c
+    ${SRC}/fmu/variables.c
+    ${SRC}/fmi2/fmi2_call_rules.c ${SRC}/fmi2/fmi2_co_simulation.c ${SRC}/fmi2/fmi2_fmu_state.c
+    ${SRC}/fmi2/fmi2_functions.c ${SRC}/fmi2/fmi2_model_exchange.c ${SRC}/fmi2/fmi2_variables.c)
+set(COMMON_INCLUDES ${SRC}/fmu ${SRC}/attitude ${SRC}/spacecraft)
 
 # The attitude math and the parts both models share.
 add_library(attitude STATIC ${ATTITUDE_SOURCES})
 target_include_directories(attitude PUBLIC ${COMMON_INCLUDES})
 target_link_libraries(attitude PUBLIC m)
 
-# The generic FMI 2.0 co-simulation layer, linked into every FMU.
+# The generic FMI 2.0 layer (co-simulation and model exchange), linked into every FMU.
 add_library(fmi2_layer OBJECT ${FMI2_LAYER_SOURCES})
-target_include_directories(fmi2_layer PUBLIC ${SRC}/fmi2 ${FMI2_HEADERS_DIR})
+target_include_directories(fmi2_layer PUBLIC ${SRC}/fmu ${SRC}/fmi2 ${FMI2_HEADERS_DIR})
 
 # add_fmu(NAME TABLE <file> SOURCES <file>...): the FMU NAME from the model
 # sources SOURCES and TABLE, the source of the variable table FMU_MODEL_INFO
@@ -77,7 +80,7 @@ function(add_fmu NAME)
     list(TRANSFORM model_dirs APPEND /*.h OUTPUT_VARIABLE header_patterns)
     file(GLOB model_headers CONFIGURE_DEPENDS ${header_patterns})
     set(interface_files ${FMU_TABLE} ${model_headers} ${SRC}/spacecraft/enumerations.c
-        ${SRC}/spacecraft/validation.h)
+        ${SRC}/spacecraft/validation.h ${SRC}/spacecraft/variable_groups.h)
     set(interface_text "")
     foreach(file ${interface_files})
         file(READ ${file} text)
@@ -95,14 +98,15 @@ function(add_fmu NAME)
     set_target_properties(${NAME} PROPERTIES PREFIX "" OUTPUT_NAME ${NAME})
 
     add_executable(${NAME}_model_description
-        ${SRC}/fmi2/model_description.c ${SRC}/fmi2/units.c ${SRC}/fmi2/log_categories.c
+        ${SRC}/fmi2/model_description.c ${SRC}/fmu/units.c ${SRC}/fmu/log_categories.c
         ${FMU_TABLE} ${SRC}/spacecraft/enumerations.c)
     target_include_directories(${NAME}_model_description PRIVATE ${model_dirs} ${generated} ${COMMON_INCLUDES})
 
     # sources/ of the FMU: everything needed to compile the binary again
     set(fmu_sources ${model_sources} ${ATTITUDE_SOURCES} ${FMI2_LAYER_SOURCES})
-    file(GLOB common_headers CONFIGURE_DEPENDS ${SRC}/fmi2/*.h ${SRC}/attitude/*.h ${SRC}/spacecraft/*.h)
-    list(REMOVE_ITEM common_headers ${SRC}/fmi2/units.h)
+    file(GLOB common_headers CONFIGURE_DEPENDS ${SRC}/fmu/*.h ${SRC}/fmi2/*.h ${SRC}/attitude/*.h
+         ${SRC}/spacecraft/*.h)
+    list(REMOVE_ITEM common_headers ${SRC}/fmu/units.h)
     set(fmu_headers ${model_headers} ${common_headers} ${generated}/model_guid.h
         ${FMI2_HEADERS_DIR}/fmi2Functions.h ${FMI2_HEADERS_DIR}/fmi2FunctionTypes.h
         ${FMI2_HEADERS_DIR}/fmi2TypesPlatform.h)

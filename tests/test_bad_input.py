@@ -508,9 +508,10 @@ def test_null_logger_and_null_environment_are_handled(model):
 
 def _instantiate_refusals(model):
     cases = {"name": dict(name=None), "empty name": dict(name=""), "GUID": dict(guid="{00000000-0000}"),
-             "model exchange": dict(fmu_type=0)}
+             "unknown fmuType": dict(fmu_type=2)}
     expected = {"name": "fmi2Instantiate: instanceName is empty", "empty name": "fmi2Instantiate: instanceName is empty",
-                "GUID": "fmi2Instantiate: fmuGUID does not match", "model exchange": "co-simulation only"}
+                "GUID": "fmi2Instantiate: fmuGUID does not match",
+                "unknown fmuType": "fmuType is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"}
     for key, arguments in cases.items():
         fmu = Instance(model, **arguments)
         assert fmu.c is None, key

@@ -39,8 +39,11 @@ def test_every_variable_is_read_and_every_settable_one_set(model):
 def test_model_structure_lists_every_output(model):
     description = fmpy.read_model_description(str(fmu_path(model)))
     outputs = {v.name for v in description.modelVariables if v.causality == "output"}
+    derivatives = {v.name for v in description.modelVariables if v.derivative is not None}
+    states = {v.derivative.name for v in description.modelVariables if v.derivative is not None}
     assert {u.variable.name for u in description.outputs} == outputs
-    assert {u.variable.name for u in description.initialUnknowns} == outputs
+    assert {u.variable.name for u in description.derivatives} == derivatives
+    assert {u.variable.name for u in description.initialUnknowns} == outputs | states | derivatives
 
 
 def test_controller_torque_depends_directly_on_the_measurement():
@@ -48,7 +51,10 @@ def test_controller_torque_depends_directly_on_the_measurement():
     torque = next(u for u in description.outputs if u.variable.name == "M_c[1]")
     assert {v.name for v in torque.dependencies} >= {"Phi[1]", "Lambda[1]", "omega[3]"}
     plant = fmpy.read_model_description(str(fmu_path("SpacecraftPlant")))
-    assert all(u.dependencies == [] for u in plant.outputs)
+    # the plant's outputs depend on its states only: no algebraic loop through M_c
+    assert all(u.dependencies and all(v.causality != "input" for v in u.dependencies) for u in plant.outputs)
+    states = {v.derivative.name for v in plant.modelVariables if v.derivative is not None}
+    assert all({v.name for v in u.dependencies} <= states for u in plant.outputs)
 
 
 def _start(variable):

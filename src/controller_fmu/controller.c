@@ -1,4 +1,6 @@
-/* AttitudeController model callbacks (controller_model.h): start, the law as outputs, the step. */
+/* AttitudeController model callbacks (controller_model.h): start, the law as
+ * outputs, the step; for model exchange (no states) the event indicator of the
+ * law's limit and the event that ends the run there. */
 #include <math.h>
 #include <string.h>
 
@@ -106,6 +108,17 @@ static void nearer_quaternion_target(const double lambda[4], attitude_target *ta
     }
 }
 
+/* The margin of the measured attitude p to the limit of the law's set:
+ * gammaMax^2 - gamma^2, qNormMax^2 - |q|^2, 1 for the others (no limit). */
+static double law_margin(const controller_data *d, const double p[])
+{
+    switch (d->law_set) {
+    case ATTITUDE_EULER312: return d->gamma_max * d->gamma_max - p[0] * p[0];
+    case ATTITUDE_RODRIGUES: return d->q_norm_max * d->q_norm_max - vec3_dot(p, p);
+    default: return 1.0;
+    }
+}
+
 /* The measured attitude where the law's kinematics are singular, or NULL. */
 static const char *singularity(const controller_data *d, const double p[], double *value, double *limit)
 {
@@ -166,4 +179,28 @@ fmu_status controller_step(void *data, double time, double step, const fmu_insta
     if (!why) return FMU_OK;
     fmu_log(instance, FMU_DISCARD, "%s (%g > %g) at t = %.17g s", why, value, limit, time);
     return FMU_DISCARD;
+}
+
+fmu_status controller_event_indicators(const void *data, double time, double indicators[], const fmu_instance *instance)
+{
+    (void)time;
+    const controller_data *d = data;
+    double p[4];
+    if (measured_attitude(d, p, instance) != FMU_OK) return FMU_ERROR;
+    indicators[0] = law_margin(d, p);
+    return FMU_OK;
+}
+
+/* At the law's limit the run ends (model exchange has no step to discard). */
+fmu_status controller_event(void *data, double time, fmu_event *event, const fmu_instance *instance)
+{
+    const controller_data *d = data;
+    double p[4], value = 0.0, limit = 0.0;
+    if (measured_attitude(d, p, instance) != FMU_OK) return FMU_ERROR;
+    if (law_margin(d, p) > 0.0) return FMU_OK;
+    const char *why = singularity(d, p, &value, &limit);
+    fmu_log(instance, FMU_WARNING, "%s (%g reaches %g) at t = %.17g s: the run ends", why ? why : "the measured "
+            "attitude reaches the limit of the law", value, limit, time);
+    event->terminate = 1;
+    return FMU_WARNING;
 }

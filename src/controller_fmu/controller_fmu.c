@@ -6,4 +6,6 @@ const fmu_model FMU_MODEL = {
     .start = controller_start,
     .calculate_outputs = controller_outputs,
     .do_step = controller_step,
+    .event_indicators = controller_event_indicators,
+    .event = controller_event,
 };

@@ -9,5 +9,11 @@
 fmu_status controller_start(void *data, double start_time, const fmu_instance *instance);
 fmu_status controller_outputs(void *data, double time, const fmu_instance *instance);
 fmu_status controller_step(void *data, double time, double step, const fmu_instance *instance);
+fmu_status controller_event_indicators(const void *data, double time, double indicators[],
+                                       const fmu_instance *instance);
+fmu_status controller_event(void *data, double time, fmu_event *event, const fmu_instance *instance);
+
+/* the controller's one event indicator: the margin of the measured attitude to the law's limit */
+enum { CONTROLLER_EVENT_INDICATORS = 1 };
 
 #endif

@@ -1,5 +1,6 @@
 /* The variable table of the AttitudeController FMU: the only source of its
  * value references, names, units, start values and modelDescription.xml. */
+#include "controller_model.h"
 #include "controller_variables.h"
 #include "model_guid.h"
 
@@ -19,4 +20,5 @@ const fmu_model_info FMU_MODEL_INFO = {
     .n_variables = FMU_COUNT(VARIABLES),
     .enum_types = ENUMERATION_TYPES,
     .n_enum_types = FMU_COUNT(ENUMERATION_TYPES),
+    .n_event_indicators = CONTROLLER_EVENT_INDICATORS,
 };

@@ -12,9 +12,10 @@
 #include "enumerations.h"
 #include "fmu_model.h"
 #include "validation.h"
+#include "variable_groups.h"
 
-/* the group bits of the inputs: the measured attitude, the measured rate */
-enum { CONTROLLER_ATTITUDE_INPUT = 1, CONTROLLER_RATE_INPUT = 2 };
+/* the groups of the inputs: the measured attitude, the measured rate */
+enum { CONTROLLER_ATTITUDE_INPUT = GROUP_ATTITUDE, CONTROLLER_RATE_INPUT = GROUP_RATE };
 
 #define CONTROLLER_VARIABLE_TABLE(PREFIX, MEMBER, CONNECTED_INPUT) \
     FMU_VECTOR3(CONNECTED_INPUT, PREFIX "Phi", MEMBER phi, 0.0, 0.0, 0.0, "rad", "deg", CONTROLLER_ATTITUDE_INPUT, \

@@ -9,7 +9,9 @@
  * FMI 2.0 reads and writes Enumerations with fmi2Get/SetInteger.
  *
  * Causality fixes variability and initial: parameters are fixed and exact,
- * inputs continuous with a start value, outputs continuous and calculated.
+ * inputs continuous with a start value, outputs and locals continuous and
+ * calculated. The FMU_STATE variables are the continuous states of model
+ * exchange, each with its FMU_DERIVATIVE variable (derivative="index").
  * The program fails (and so the build) on a table it cannot describe. */
 #include <stdbool.h>
 #include <stdio.h>
@@ -39,6 +41,30 @@ static void attribute(FILE *out, const char *name, const char *value)
     fputc('"', out);
 }
 
+/* The 1-based index of the state of derivative v, or 0. */
+static size_t state_of(const fmu_model_info *info, const fmu_variable *v)
+{
+    for (size_t j = 0; j < info->n_variables; j++) {
+        const fmu_variable *state = &info->variables[j];
+        if (state->role == FMU_STATE && state->offset == v->state_offset) return j + 1;
+    }
+    return 0;
+}
+
+/* The 1-based index of the one derivative of state i, or 0 (none, or several). */
+static size_t derivative_of(const fmu_model_info *info, size_t i)
+{
+    size_t found = 0, count = 0;
+    for (size_t j = 0; j < info->n_variables; j++) {
+        const fmu_variable *v = &info->variables[j];
+        if (v->role == FMU_DERIVATIVE && v->state_offset == info->variables[i].offset) {
+            found = j + 1;
+            count++;
+        }
+    }
+    return count == 1 ? found : 0;
+}
+
 static bool check_table(const fmu_model_info *info)
 {
     bool ok = true;
@@ -64,6 +90,20 @@ static bool check_table(const fmu_model_info *info)
         }
         if (v->type == FMU_ENUMERATION && !v->enum_type) {
             fprintf(stderr, "%s: enumeration %s has no type\n", info->model_identifier, v->name);
+            ok = false;
+        }
+        if (v->role == FMU_STATE && derivative_of(info, i) == 0) {
+            fprintf(stderr, "%s: state %s has not exactly one derivative\n", info->model_identifier, v->name);
+            ok = false;
+        }
+        if (v->role == FMU_DERIVATIVE && state_of(info, v) == 0) {
+            fprintf(stderr, "%s: derivative %s has no state\n", info->model_identifier, v->name);
+            ok = false;
+        }
+        if (v->role != FMU_ALGEBRAIC && (v->type != FMU_REAL || (v->causality != FMU_LOCAL &&
+                                                                 v->causality != FMU_OUTPUT))) {
+            fprintf(stderr, "%s: %s: states and derivatives are Real outputs or locals\n", info->model_identifier,
+                    v->name);
             ok = false;
         }
     }
@@ -135,10 +175,11 @@ static void write_description(FILE *out, const fmu_variable *v, bool integer_enu
     fputc('"', out);
 }
 
-static void write_variable(FILE *out, const fmu_variable *v, size_t vr, bool integer_enumerations)
+static void write_variable(FILE *out, const fmu_model_info *info, size_t vr, bool integer_enumerations)
 {
-    static const char *const causality[] = {"parameter", "input", "output"};
-    static const char *const variability[] = {"fixed", "continuous", "continuous"};
+    static const char *const causality[] = {"parameter", "input", "output", "local"};
+    static const char *const variability[] = {"fixed", "continuous", "continuous", "continuous"};
+    const fmu_variable *v = &info->variables[vr];
     fputs("    <ScalarVariable", out);
     attribute(out, "name", v->name);
     fprintf(out, " valueReference=\"%zu\"", vr);
@@ -148,15 +189,18 @@ static void write_variable(FILE *out, const fmu_variable *v, size_t vr, bool int
     fprintf(out, " variability=\"%s\"", discrete && v->causality != FMU_PARAMETER ? "discrete"
                                                                                    : variability[v->causality]);
     if (v->causality == FMU_PARAMETER) fputs(" initial=\"exact\"", out);
-    if (v->causality == FMU_OUTPUT) fputs(" initial=\"calculated\"", out);
+    const bool calculated = v->causality == FMU_OUTPUT || v->causality == FMU_LOCAL;
+    if (calculated) fputs(" initial=\"calculated\"", out);
     fputs(">\n      ", out);
-    const bool has_start = v->causality != FMU_OUTPUT;
+    const bool has_start = !calculated;
     switch (v->type) {
     case FMU_REAL:
         fputs("<Real", out);
         attribute(out, "unit", v->unit);
         if (v->display_unit) attribute(out, "displayUnit", v->display_unit);
         if (has_start) fprintf(out, " start=\"%.17g\"", v->start);
+        if (v->role == FMU_STATE) fprintf(out, " nominal=\"%.17g\"", v->nominal);
+        if (v->role == FMU_DERIVATIVE) fprintf(out, " derivative=\"%zu\"", state_of(info, v));
         break;
     case FMU_INTEGER:
         fputs("<Integer", out);
@@ -179,30 +223,69 @@ static void write_variable(FILE *out, const fmu_variable *v, size_t vr, bool int
     fputs("/>\n    </ScalarVariable>\n", out);
 }
 
-/* Outputs list the inputs they depend on directly; initial unknowns (the
- * outputs) depend on every known, which an absent attribute says. */
+static bool is_known(const fmu_variable *v)
+{
+    return v->causality == FMU_INPUT || v->role == FMU_STATE;
+}
+
+/* <Unknown index=".." dependencies="the knowns (inputs, states) of the groups it depends on"/> */
+static void write_unknown(FILE *out, const fmu_model_info *info, size_t i)
+{
+    fprintf(out, "      <Unknown index=\"%zu\" dependencies=\"", i + 1);
+    const char *separator = "";
+    for (size_t j = 0; j < info->n_variables; j++) {
+        const fmu_variable *known = &info->variables[j];
+        if (is_known(known) && (known->group & info->variables[i].depends_on)) {
+            fprintf(out, "%s%zu", separator, j + 1);
+            separator = " ";
+        }
+    }
+    fputs("\"/>\n", out);
+}
+
+/* Outputs and derivatives list the knowns they depend on directly; initial
+ * unknowns (the outputs, the states and the derivatives, all calculated)
+ * depend on every known, which an absent attribute says. */
 static void write_structure(FILE *out, const fmu_model_info *info)
 {
     fputs("  <ModelStructure>\n    <Outputs>\n", out);
     for (size_t i = 0; i < info->n_variables; i++) {
-        const fmu_variable *v = &info->variables[i];
-        if (v->causality != FMU_OUTPUT) continue;
-        fprintf(out, "      <Unknown index=\"%zu\" dependencies=\"", i + 1);
-        const char *separator = "";
-        for (size_t j = 0; j < info->n_variables; j++) {
-            const fmu_variable *input = &info->variables[j];
-            if (input->causality == FMU_INPUT && (input->input_group & v->depends_on)) {
-                fprintf(out, "%s%zu", separator, j + 1);
-                separator = " ";
-            }
-        }
-        fputs("\"/>\n", out);
+        if (info->variables[i].causality == FMU_OUTPUT) write_unknown(out, info, i);
     }
-    fputs("    </Outputs>\n    <InitialUnknowns>\n", out);
+    fputs("    </Outputs>\n", out);
+    bool has_states = false;
+    for (size_t i = 0; i < info->n_variables; i++) has_states = has_states || info->variables[i].role == FMU_STATE;
+    if (has_states) {
+        fputs("    <Derivatives>\n", out);
+        for (size_t i = 0; i < info->n_variables; i++) {
+            if (info->variables[i].role == FMU_DERIVATIVE) write_unknown(out, info, i);
+        }
+        fputs("    </Derivatives>\n", out);
+    }
+    fputs("    <InitialUnknowns>\n", out);
     for (size_t i = 0; i < info->n_variables; i++) {
-        if (info->variables[i].causality == FMU_OUTPUT) fprintf(out, "      <Unknown index=\"%zu\"/>\n", i + 1);
+        const fmu_variable *v = &info->variables[i];
+        if (v->causality == FMU_OUTPUT || v->role != FMU_ALGEBRAIC) fprintf(out, "      <Unknown index=\"%zu\"/>\n", i + 1);
     }
     fputs("    </InitialUnknowns>\n  </ModelStructure>\n", out);
+}
+
+/* The attributes both interfaces share, and the source files. */
+static void write_interface(FILE *out, const char *element, const char *attributes, const fmu_model_info *info,
+                            int n_sources, char **sources)
+{
+    fprintf(out, "  <%s", element);
+    attribute(out, "modelIdentifier", info->model_identifier);
+    fprintf(out, " needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\""
+                 " canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\""
+                 " canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\" %s>\n"
+                 "    <SourceFiles>\n", attributes);
+    for (int i = 0; i < n_sources; i++) {
+        fputs("      <File", out);
+        attribute(out, "name", sources[i]);
+        fputs("/>\n", out);
+    }
+    fprintf(out, "    </SourceFiles>\n  </%s>\n", element);
 }
 
 static void write_model_description(FILE *out, const fmu_model_info *info, bool integer_enumerations,
@@ -212,21 +295,12 @@ static void write_model_description(FILE *out, const fmu_model_info *info, bool 
     attribute(out, "modelName", info->model_identifier);
     attribute(out, "guid", info->guid);
     attribute(out, "description", info->description);
-    fputs(" generationTool=\"attitude-fmu model_description\" variableNamingConvention=\"structured\""
-          " numberOfEventIndicators=\"0\">\n", out);
-    fputs("  <CoSimulation", out);
-    attribute(out, "modelIdentifier", info->model_identifier);
-    fputs(" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\""
-          " canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\""
-          " canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\""
-          " canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\""
-          " providesDirectionalDerivative=\"false\">\n    <SourceFiles>\n", out);
-    for (int i = 0; i < n_sources; i++) {
-        fputs("      <File", out);
-        attribute(out, "name", sources[i]);
-        fputs("/>\n", out);
-    }
-    fputs("    </SourceFiles>\n  </CoSimulation>\n", out);
+    fprintf(out, " generationTool=\"attitude-fmu model_description\" variableNamingConvention=\"structured\""
+                 " numberOfEventIndicators=\"%zu\">\n", info->n_event_indicators);
+    write_interface(out, "ModelExchange", "completedIntegratorStepNotNeeded=\"true\"", info, n_sources, sources);
+    write_interface(out, "CoSimulation",
+                    "canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\""
+                    " maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\"", info, n_sources, sources);
     write_units(out, info);
     write_types(out, info, integer_enumerations);
     fputs("  <LogCategories>\n", out);
@@ -240,7 +314,7 @@ static void write_model_description(FILE *out, const fmu_model_info *info, bool 
     fprintf(out, "  <DefaultExperiment startTime=\"0\" stopTime=\"%.17g\" stepSize=\"%.17g\"/>\n",
             info->default_stop_time, info->default_step_size);
     fputs("  <ModelVariables>\n", out);
-    for (size_t i = 0; i < info->n_variables; i++) write_variable(out, &info->variables[i], i, integer_enumerations);
+    for (size_t i = 0; i < info->n_variables; i++) write_variable(out, info, i, integer_enumerations);
     fputs("  </ModelVariables>\n", out);
     write_structure(out, info);
     fputs("</fmiModelDescription>\n", out);

@@ -1,6 +1,8 @@
 /* AttitudeLoop model callbacks: both parts started, their Gauss-Seidel
  * exchange as the outputs, and a communication step made of loopStep
- * sub-steps (docs/MODEL.md, "Co-simulation timing"). */
+ * sub-steps (docs/MODEL.md, "Co-simulation timing"); for model exchange the
+ * plant's derivatives under the torque of the exchange at that very instant:
+ * the paper's continuous closed loop, with both parts' event indicators. */
 #include <string.h>
 
 #include "controller_model.h"
@@ -76,9 +78,49 @@ static fmu_status loop_step(void *data, double time, double step, const fmu_inst
     return status;
 }
 
+/* The layer has made the exchange (loop_outputs) at `time`: M_c is the torque
+ * of the current state, no hold. */
+static fmu_status loop_derivatives(void *data, double time, const fmu_instance *instance)
+{
+    loop_data *d = data;
+    return from_part("plant", plant_derivatives(&d->plant, time, instance), instance);
+}
+
+static fmu_status loop_event_indicators(const void *data, double time, double indicators[],
+                                        const fmu_instance *instance)
+{
+    const loop_data *d = data;
+    const fmu_status plant = plant_event_indicators(&d->plant, time, &indicators[0], instance);
+    if (plant > FMU_WARNING) return from_part("plant", plant, instance);
+    const fmu_status controller =
+        controller_event_indicators(&d->controller, time, &indicators[PLANT_EVENT_INDICATORS], instance);
+    return worse(plant, from_part("controller", controller, instance));
+}
+
+/* The plant's event first (its shadow set, or the end of the run), then the
+ * controller's on the same measurement. */
+static fmu_status loop_event(void *data, double time, fmu_event *event, const fmu_instance *instance)
+{
+    loop_data *d = data;
+    const fmu_status plant = from_part("plant", plant_event(&d->plant, time, event, instance), instance);
+    if (plant > FMU_WARNING || event->terminate) return plant;
+    if (event->states_changed) {
+        const fmu_status exchanged = loop_outputs(d, time, instance);
+        if (exchanged > FMU_WARNING) return exchanged;
+    }
+    fmu_event controller_event_result = {0, 0};
+    const fmu_status controller =
+        from_part("controller", controller_event(&d->controller, time, &controller_event_result, instance), instance);
+    event->terminate = controller_event_result.terminate;
+    return worse(plant, controller);
+}
+
 const fmu_model FMU_MODEL = {
     .info = &FMU_MODEL_INFO,
     .start = loop_start,
     .calculate_outputs = loop_outputs,
     .do_step = loop_step,
+    .derivatives = loop_derivatives,
+    .event_indicators = loop_event_indicators,
+    .event = loop_event,
 };

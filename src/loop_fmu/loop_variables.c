@@ -2,18 +2,23 @@
  * name prefixed "plant.", the controller's prefixed "controller.", and
  * loopStep. The parts' inputs are connected inside the loop, so the loop
  * reports them as outputs, the values the last exchange passed on. The loop
- * has no inputs: no output depends on one, and the group bits the parts'
- * outputs carry name none of its variables. */
+ * has no inputs; its knowns are the plant's states (groups attitude and
+ * rate, variable_groups.h), on which the controller's outputs and inputs
+ * depend through the shared groups, and the plant's M_c through the law. */
+#include "controller_model.h"
 #include "controller_variables.h"
 #include "loop.h"
 #include "model_guid.h"
+#include "plant_model.h"
 #include "plant_variables.h"
 
 #define FMU_DATA loop_data
 
-/* an input of a part, connected inside the loop: an output without dependencies */
+/* an input of a part, connected inside the loop: an output of the states of
+ * its group, the torque one of the whole state */
 #define LOOP_CONNECTED_INPUT(NAME, FIELD, START, UNIT, DISPLAY, GROUP, DESC) \
-    FMU_REAL_OUTPUT(NAME, FIELD, START, UNIT, DISPLAY, 0, DESC)
+    FMU_REAL_OUTPUT(NAME, FIELD, START, UNIT, DISPLAY, \
+                    ((GROUP) & GROUP_TORQUE ? GROUP_ATTITUDE | GROUP_RATE : (GROUP)), DESC)
 
 static const fmu_variable VARIABLES[] = {
     FMU_REAL_PARAMETER("loopStep", loop_step, 0.01, "s", NULL,
@@ -27,7 +32,8 @@ const fmu_model_info FMU_MODEL_INFO = {
     .model_identifier = "AttitudeLoop",
     .guid = MODEL_GUID,
     .description = "SpacecraftPlant and AttitudeController in closed loop as one FMU: the controller's torque "
-                   "sampled every loopStep from the plant's attitude and rate (Gauss-Seidel) and held "
+                   "sampled every loopStep from the plant's attitude and rate (Gauss-Seidel) and held in "
+                   "co-simulation, that of the current state at every instant in model exchange "
                    "(Volosov & Shevchenko 2021)",
     .default_stop_time = 100.0,
     .default_step_size = 0.1,
@@ -36,4 +42,5 @@ const fmu_model_info FMU_MODEL_INFO = {
     .n_variables = FMU_COUNT(VARIABLES),
     .enum_types = ENUMERATION_TYPES,
     .n_enum_types = FMU_COUNT(ENUMERATION_TYPES),
+    .n_event_indicators = PLANT_EVENT_INDICATORS + CONTROLLER_EVENT_INDICATORS,
 };

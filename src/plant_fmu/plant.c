@@ -1,4 +1,6 @@
-/* SpacecraftPlant model callbacks (plant_model.h): start, outputs and the RK4 step. */
+/* SpacecraftPlant model callbacks (plant_model.h): start, outputs and the RK4
+ * step of co-simulation; derivatives, event indicator and event update of
+ * model exchange, on the same right-hand side. */
 #include <math.h>
 #include <stdbool.h>
 #include <string.h>
@@ -11,6 +13,10 @@
 #include "rk4.h"
 #include "substeps.h"
 #include "validation.h"
+
+/* Rate (1/s) at which the derivative of model exchange pulls the quaternion
+ * back to unit norm (docs/MODEL.md, "Model exchange"). */
+#define QUATERNION_NORM_RATE 1.0
 
 /* The right-hand side of the plant, x = (p, omega): the kinematics
  * k dp/dt = B(p) [omega - S(p) omega0] (12), (13), (19), (25) and
@@ -70,6 +76,7 @@ fmu_status plant_start(void *data, double start_time, const fmu_instance *instan
         status = normalize_quaternion_parameter(instance, "Lambda_start", start, d->attitude);
     } else {
         memcpy(d->attitude, start, 3 * sizeof(double));
+        d->attitude[3] = 0.0;
     }
     memcpy(d->omega, d->omega_start, sizeof d->omega);
     d->n = orbit_rate(d->mu, d->radius);
@@ -136,18 +143,34 @@ static bool state_finite(const double x[], int size, double time, const fmu_inst
     return true;
 }
 
-static fmu_status plant_singular(const plant_data *d, const double x[], double time, const fmu_instance *instance)
+/* The margin of the attitude x to the limit of its set: gammaMax^2 - gamma^2,
+ * qNormMax^2 - |q|^2, 1 - |sigma|^2 for the shadow-set switch; 1 for the
+ * quaternion, which has none. Negative beyond the limit (or NaN). */
+static double boundary_margin(const plant_data *d, const double x[])
 {
-    if (d->parameterization == ATTITUDE_EULER312 && !(fabs(x[0]) <= d->gamma_max)) {
-        fmu_log(instance, FMU_DISCARD, "gamma = %g rad passes gammaMax = %g rad at t = %.17g s: the angle "
-                "kinematics (12) are singular at +-90 deg; use another parameterization", x[0], d->gamma_max, time);
-        return FMU_DISCARD;
+    switch (d->parameterization) {
+    case ATTITUDE_EULER312: return d->gamma_max * d->gamma_max - x[0] * x[0];
+    case ATTITUDE_RODRIGUES: return d->q_norm_max * d->q_norm_max - vec3_dot(x, x);
+    case ATTITUDE_MRP: return 1.0 - vec3_dot(x, x);
+    default: return 1.0;
     }
-    if (d->parameterization == ATTITUDE_RODRIGUES && !(sqrt(vec3_dot(x, x)) <= d->q_norm_max)) {
-        fmu_log(instance, FMU_DISCARD, "|q| = %g passes qNormMax = %g at t = %.17g s: Rodrigues parameters (19) are "
+}
+
+/* `status` (after logging why) when the angles or the Rodrigues parameters have
+ * reached their limit, FMU_OK otherwise. */
+static fmu_status plant_singular(const plant_data *d, const double x[], double time, fmu_status status,
+                                 const fmu_instance *instance)
+{
+    if (d->parameterization == ATTITUDE_EULER312 && !(boundary_margin(d, x) > 0.0)) {
+        fmu_log(instance, status, "gamma = %g rad reaches gammaMax = %g rad at t = %.17g s: the angle "
+                "kinematics (12) are singular at +-90 deg; use another parameterization", x[0], d->gamma_max, time);
+        return status;
+    }
+    if (d->parameterization == ATTITUDE_RODRIGUES && !(boundary_margin(d, x) > 0.0)) {
+        fmu_log(instance, status, "|q| = %g reaches qNormMax = %g at t = %.17g s: Rodrigues parameters (19) are "
                 "unbounded at a rotation of 180 deg; use another parameterization", sqrt(vec3_dot(x, x)),
                 d->q_norm_max, time);
-        return FMU_DISCARD;
+        return status;
     }
     return FMU_OK;
 }
@@ -172,10 +195,63 @@ fmu_status plant_step(void *data, double time, double step, const fmu_instance *
         rk4_step(plant_rhs, d, size, t, h, x);
         if (!state_finite(x, size, t + h, instance)) return FMU_ERROR;
         plant_project(d, x);
-        const fmu_status singular = plant_singular(d, x, t + h, instance);
+        const fmu_status singular = plant_singular(d, x, t + h, FMU_DISCARD, instance);
         if (singular != FMU_OK) return singular;
     }
     memcpy(d->attitude, x, (size_t)set->size * sizeof(double));
     memcpy(d->omega, &x[set->size], sizeof d->omega);
     return FMU_OK;
+}
+
+/* Model exchange: dx/dt from plant_rhs, the same right-hand side as the RK4
+ * step; the quaternion's derivative with k_n (1 - |Lambda|^2) Lambda added,
+ * zero on the unit sphere, which pulls the importer's solution back to it
+ * in place of the projection after each RK4 step (docs/MODEL.md). */
+fmu_status plant_derivatives(void *data, double time, const fmu_instance *instance)
+{
+    plant_data *d = data;
+    const attitude_parameterization *set = attitude_parameterization_of(d->parameterization);
+    if (!set) {
+        fmu_log(instance, FMU_ERROR, "parameterization = %d is not 1..4", d->parameterization);
+        return FMU_ERROR;
+    }
+    double x[RK4_MAX_STATES], x_dot[RK4_MAX_STATES];
+    memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
+    memcpy(&x[set->size], d->omega, sizeof d->omega);
+    plant_rhs(time, x, x_dot, d);
+    d->attitude_dot[3] = 0.0;
+    memcpy(d->attitude_dot, x_dot, (size_t)set->size * sizeof(double));
+    memcpy(d->omega_dot, &x_dot[set->size], sizeof d->omega_dot);
+    if (d->parameterization == ATTITUDE_QUATERNION) {
+        const double defect = 1.0 - (x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
+        for (int i = 0; i < 4; i++) d->attitude_dot[i] += QUATERNION_NORM_RATE * defect * x[i];
+    }
+    return FMU_OK;
+}
+
+fmu_status plant_event_indicators(const void *data, double time, double indicators[], const fmu_instance *instance)
+{
+    (void)time, (void)instance;
+    const plant_data *d = data;
+    indicators[0] = boundary_margin(d, d->attitude);
+    return FMU_OK;
+}
+
+/* At |sigma| = 1 the shadow set -sigma / sigma^T sigma (the same attitude);
+ * at gammaMax or qNormMax the end of the run, with the message of the step. */
+fmu_status plant_event(void *data, double time, fmu_event *event, const fmu_instance *instance)
+{
+    plant_data *d = data;
+    if (d->parameterization == ATTITUDE_MRP) {
+        const double ss = vec3_dot(d->attitude, d->attitude);
+        if (ss >= 1.0) {
+            for (int i = 0; i < 3; i++) d->attitude[i] = -d->attitude[i] / ss;
+            event->states_changed = 1;
+            fmu_log(instance, FMU_OK, "|sigma|^2 = %.17g at t = %.17g s: switched to the shadow set", ss, time);
+        }
+        return FMU_OK;
+    }
+    const fmu_status singular = plant_singular(d, d->attitude, time, FMU_WARNING, instance);
+    if (singular != FMU_OK) event->terminate = 1;
+    return singular;
 }

@@ -23,9 +23,12 @@ typedef struct {
     double internal_step;        /* s */
     double gamma_max;            /* rad */
     double q_norm_max;
-    /* state */
-    double attitude[4];          /* in the set of parameterization */
+    /* state: the set of parameterization (a 3-parameter set leaves attitude[3] = 0) and omega */
+    double attitude[4];          /* rad for the angles, else 1 */
     double omega[3];             /* rad/s, absolute, body axes (also an output) */
+    /* its derivatives, for model exchange */
+    double attitude_dot[4];      /* 1/s */
+    double omega_dot[3];         /* rad/s2 */
     /* outputs */
     double phi[3];
     double lambda[4];

@@ -6,4 +6,7 @@ const fmu_model FMU_MODEL = {
     .start = plant_start,
     .calculate_outputs = plant_outputs,
     .do_step = plant_step,
+    .derivatives = plant_derivatives,
+    .event_indicators = plant_event_indicators,
+    .event = plant_event,
 };

@@ -1,6 +1,7 @@
 /* The variable table of the SpacecraftPlant FMU: the only source of its value
  * references, names, units, start values and modelDescription.xml. */
 #include "model_guid.h"
+#include "plant_model.h"
 #include "plant_variables.h"
 
 #define FMU_DATA plant_data
@@ -19,4 +20,5 @@ const fmu_model_info FMU_MODEL_INFO = {
     .n_variables = FMU_COUNT(VARIABLES),
     .enum_types = ENUMERATION_TYPES,
     .n_enum_types = FMU_COUNT(ENUMERATION_TYPES),
+    .n_event_indicators = PLANT_EVENT_INDICATORS,
 };

@@ -12,24 +12,25 @@
 #include "fmu_model.h"
 #include "plant.h"
 #include "validation.h"
+#include "variable_groups.h"
 
-/* the group bit of the input M_c */
-enum { PLANT_TORQUE_INPUT = 1 };
+/* the group of the input M_c */
+enum { PLANT_TORQUE_INPUT = GROUP_TORQUE };
 
 #define PLANT_VARIABLE_TABLE(PREFIX, MEMBER, CONNECTED_INPUT) \
     FMU_VECTOR3(CONNECTED_INPUT, PREFIX "M_c", MEMBER m_c, 0.0, 0.0, 0.0, "N.m", NULL, PLANT_TORQUE_INPUT, \
                 "control torque, body axes"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "Phi", MEMBER phi, 0.0, 0.0, 0.0, "rad", "deg", 0, \
+    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "Phi", MEMBER phi, 0.0, 0.0, 0.0, "rad", "deg", GROUP_ATTITUDE, \
                 "Euler-Krylov angles (gamma, psi, theta), order 3-1-2"), \
-    FMU_VECTOR4(FMU_REAL_OUTPUT, PREFIX "Lambda", MEMBER lambda, 0.0, 0.0, 0.0, 0.0, "1", NULL, 0, \
+    FMU_VECTOR4(FMU_REAL_OUTPUT, PREFIX "Lambda", MEMBER lambda, 0.0, 0.0, 0.0, 0.0, "1", NULL, GROUP_ATTITUDE, \
                 "quaternion (lambda0, lambda1, lambda2, lambda3), scalar first"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "q", MEMBER q, 0.0, 0.0, 0.0, "1", NULL, 0, \
+    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "q", MEMBER q, 0.0, 0.0, 0.0, "1", NULL, GROUP_ATTITUDE, \
                 "classical Rodrigues parameters"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "sigma", MEMBER sigma, 0.0, 0.0, 0.0, "1", NULL, 0, \
+    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "sigma", MEMBER sigma, 0.0, 0.0, 0.0, "1", NULL, GROUP_ATTITUDE, \
                 "modified Rodrigues parameters, |sigma| <= 1"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "omega", MEMBER omega, 0.0, 0.0, 0.0, "rad/s", "deg/s", 0, \
-                "absolute angular rate, body axes"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "M_g", MEMBER m_g, 0.0, 0.0, 0.0, "N.m", NULL, 0, \
+    FMU_VECTOR3(FMU_REAL_OUTPUT_STATE, PREFIX "omega", MEMBER omega, 0.01, 0.01, 0.01, "rad/s", "deg/s", GROUP_RATE, \
+                "absolute angular rate, body axes (a continuous state)"), \
+    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "M_g", MEMBER m_g, 0.0, 0.0, 0.0, "N.m", NULL, GROUP_ATTITUDE, \
                 "gravity-gradient torque, body axes"), \
     FMU_MATRIX33_DIAGONAL(FMU_REAL_PARAMETER, PREFIX "J", MEMBER inertia, 1.0, "kg.m2", NULL, \
                           "inertia tensor about the centre of mass, body axes (symmetric, positive definite)"), \
@@ -57,6 +58,13 @@ enum { PLANT_TORQUE_INPUT = 1 };
     FMU_REAL_PARAMETER(PREFIX "gammaMax", MEMBER gamma_max, GAMMA_MAX_DEFAULT, "rad", "deg", \
                        "largest |gamma| the angle kinematics accept; beyond it a step is discarded"), \
     FMU_REAL_PARAMETER(PREFIX "qNormMax", MEMBER q_norm_max, 100.0, "1", NULL, \
-                       "largest |q| the Rodrigues kinematics accept; beyond it a step is discarded")
+                       "largest |q| the Rodrigues kinematics accept; beyond it a step is discarded"), \
+    FMU_VECTOR4(FMU_REAL_LOCAL_STATE, PREFIX "attitude", MEMBER attitude, 0.1, 0.1, 0.1, 0.1, "1", NULL, \
+                GROUP_ATTITUDE, "the integrated parameter set (a continuous state): Phi (rad), Lambda, q or sigma, " \
+                "as parameterization says; the 4th slot of a 3-parameter set stays 0"), \
+    FMU_DERIVATIVE_VECTOR4(PREFIX "attitude", MEMBER attitude_dot, MEMBER attitude, "1/s", NULL, \
+                           GROUP_ATTITUDE | GROUP_RATE, "kinematics (12), (13), (19), (25); 0 in an unused slot"), \
+    FMU_DERIVATIVE_VECTOR3(PREFIX "omega", MEMBER omega_dot, MEMBER omega, "rad/s2", "deg/s2", \
+                           GROUP_TORQUE | GROUP_ATTITUDE | GROUP_RATE, "Euler's equation (28)")
 
 #endif

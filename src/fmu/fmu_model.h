@@ -1,22 +1,30 @@
-/* The contract between the generic FMI 2.0 co-simulation layer and a model.
+/* The contract between the generic FMI layer and a model.
  *
- * A model provides one variable table (fmu_model_info) and three callbacks
- * (fmu_model). It never includes the FMI headers: the layer owns the FMI API,
- * the state machine, logging, time, FMU state and the get/set dispatch, and
- * the XML generator writes modelDescription.xml from the same table. */
+ * A model provides one variable table (fmu_model_info) and its callbacks
+ * (fmu_model): start, outputs and a step for co-simulation; the derivatives,
+ * event indicators and event update of its continuous states for model
+ * exchange. It never includes the FMI headers: the layer owns the FMI API
+ * (src/fmi2/ for FMI 2.0 on the standard-neutral core of src/fmu/), the state
+ * machine, logging, time, FMU state and the get/set dispatch, and the XML
+ * generator writes modelDescription.xml from the same table. */
 #ifndef FMU_MODEL_H
 #define FMU_MODEL_H
 
 #include <stddef.h>
 
+/* The values of fmi2Status and fmi3Status, from OK to Error. */
 typedef enum { FMU_OK, FMU_WARNING, FMU_DISCARD, FMU_ERROR } fmu_status;
 
 typedef enum { FMU_REAL, FMU_INTEGER, FMU_BOOLEAN, FMU_ENUMERATION } fmu_type;
 
 /* Causality fixes variability and initial (see model_description.c):
  * parameter: fixed, exact; input: continuous, start given;
- * output: continuous, calculated. */
-typedef enum { FMU_PARAMETER, FMU_INPUT, FMU_OUTPUT } fmu_causality;
+ * output and local: continuous, calculated. */
+typedef enum { FMU_PARAMETER, FMU_INPUT, FMU_OUTPUT, FMU_LOCAL } fmu_causality;
+
+/* The part a Real variable plays in the continuous dynamics: a continuous
+ * state (an output or a local), the derivative of one (a local), or neither. */
+typedef enum { FMU_ALGEBRAIC, FMU_STATE, FMU_DERIVATIVE } fmu_role;
 
 typedef struct {
     const char *name;
@@ -35,8 +43,14 @@ typedef struct {
     const char *unit;       /* Real only; one of the units in units.c */
     const char *display_unit;
     const fmu_enum_type *enum_type; /* FMU_ENUMERATION only */
-    unsigned input_group;   /* inputs: the group bit of this input */
-    unsigned depends_on;    /* outputs: the input groups it depends on directly */
+    /* Dependencies in ModelStructure: an input or a state (a known) belongs
+     * to the groups `group`; an output or a derivative (an unknown) depends
+     * directly on the knowns of the groups `depends_on`. */
+    unsigned group;
+    unsigned depends_on;
+    fmu_role role;
+    size_t state_offset;    /* FMU_DERIVATIVE: the offset of its state */
+    double nominal;         /* FMU_STATE: its nominal magnitude */
     const char *description;
 } fmu_variable;
 
@@ -51,6 +65,7 @@ typedef struct {
     size_t n_variables;         /* the value reference is the table index */
     const fmu_enum_type *const *enum_types;
     size_t n_enum_types;
+    size_t n_event_indicators;  /* of fmu_model.event_indicators */
 } fmu_model_info;
 
 /* The model's variable table and identity, defined in its variables file. */
@@ -62,6 +77,12 @@ typedef struct fmu_instance fmu_instance;
 void fmu_log(const fmu_instance *instance, fmu_status status, const char *format, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* What the model did at an event. */
+typedef struct {
+    int states_changed;     /* the continuous states were re-initialised */
+    int terminate;          /* the run cannot go on (the reason is logged) */
+} fmu_event;
+
 typedef struct {
     const fmu_model_info *info;
     /* Validate the parameters and set the initial state from them. */
@@ -71,6 +92,15 @@ typedef struct {
     /* Advance the state from time to time + step. On FMU_DISCARD or FMU_ERROR
      * the layer restores the data as it was before the call. */
     fmu_status (*do_step)(void *data, double time, double step, const fmu_instance *instance);
+    /* Model exchange; each NULL when the model has no continuous states or no
+     * event indicators. The layer computes the outputs before each call. */
+    /* The derivative of every FMU_STATE variable into its FMU_DERIVATIVE variable. */
+    fmu_status (*derivatives)(void *data, double time, const fmu_instance *instance);
+    /* indicators[info->n_event_indicators]: an event where one changes sign. */
+    fmu_status (*event_indicators)(const void *data, double time, double indicators[],
+                                   const fmu_instance *instance);
+    /* At an event: re-initialise the states or end the run, as *event says. */
+    fmu_status (*event)(void *data, double time, fmu_event *event, const fmu_instance *instance);
 } fmu_model;
 
 /* Each FMU binary links exactly one model, which defines this symbol. */
@@ -84,10 +114,24 @@ extern const fmu_model FMU_MODEL;
 #define FMU_REAL_INPUT(NAME, FIELD, START, UNIT, DISPLAY, GROUP, DESC) \
     { .name = NAME, .type = FMU_REAL, .causality = FMU_INPUT, \
       .offset = offsetof(FMU_DATA, FIELD), .start = START, .unit = UNIT, \
-      .display_unit = DISPLAY, .input_group = GROUP, .description = DESC }
+      .display_unit = DISPLAY, .group = GROUP, .description = DESC }
 #define FMU_REAL_OUTPUT(NAME, FIELD, START, UNIT, DISPLAY, DEPENDS, DESC) \
     { .name = NAME, .type = FMU_REAL, .causality = FMU_OUTPUT, \
       .offset = offsetof(FMU_DATA, FIELD), .start = START, .unit = UNIT, \
+      .display_unit = DISPLAY, .depends_on = DEPENDS, .description = DESC }
+/* A continuous state: an output, or a local variable seen only by model exchange. */
+#define FMU_REAL_OUTPUT_STATE(NAME, FIELD, NOMINAL, UNIT, DISPLAY, GROUP, DESC) \
+    { .name = NAME, .type = FMU_REAL, .causality = FMU_OUTPUT, .role = FMU_STATE, \
+      .offset = offsetof(FMU_DATA, FIELD), .nominal = NOMINAL, .unit = UNIT, \
+      .display_unit = DISPLAY, .group = GROUP, .depends_on = GROUP, .description = DESC }
+#define FMU_REAL_LOCAL_STATE(NAME, FIELD, NOMINAL, UNIT, DISPLAY, GROUP, DESC) \
+    { .name = NAME, .type = FMU_REAL, .causality = FMU_LOCAL, .role = FMU_STATE, \
+      .offset = offsetof(FMU_DATA, FIELD), .nominal = NOMINAL, .unit = UNIT, \
+      .display_unit = DISPLAY, .group = GROUP, .description = DESC }
+/* The derivative "der(STATE_NAME)" of the state in STATE_FIELD, held in FIELD. */
+#define FMU_REAL_DERIVATIVE(STATE_NAME, FIELD, STATE_FIELD, UNIT, DISPLAY, DEPENDS, DESC) \
+    { .name = "der(" STATE_NAME ")", .type = FMU_REAL, .causality = FMU_LOCAL, .role = FMU_DERIVATIVE, \
+      .offset = offsetof(FMU_DATA, FIELD), .state_offset = offsetof(FMU_DATA, STATE_FIELD), .unit = UNIT, \
       .display_unit = DISPLAY, .depends_on = DEPENDS, .description = DESC }
 #define FMU_BOOLEAN_PARAMETER(NAME, FIELD, START, DESC) \
     { .name = NAME, .type = FMU_BOOLEAN, .causality = FMU_PARAMETER, \
@@ -108,6 +152,14 @@ extern const fmu_model FMU_MODEL;
     ENTRY(NAME "[2]", FIELD[1], S2, __VA_ARGS__), \
     ENTRY(NAME "[3]", FIELD[2], S3, __VA_ARGS__), \
     ENTRY(NAME "[4]", FIELD[3], S4, __VA_ARGS__)
+/* The derivatives of a vector of states, FIELD[i] that of STATE_FIELD[i]. */
+#define FMU_DERIVATIVE_VECTOR3(NAME, FIELD, STATE_FIELD, ...) \
+    FMU_REAL_DERIVATIVE(NAME "[1]", FIELD[0], STATE_FIELD[0], __VA_ARGS__), \
+    FMU_REAL_DERIVATIVE(NAME "[2]", FIELD[1], STATE_FIELD[1], __VA_ARGS__), \
+    FMU_REAL_DERIVATIVE(NAME "[3]", FIELD[2], STATE_FIELD[2], __VA_ARGS__)
+#define FMU_DERIVATIVE_VECTOR4(NAME, FIELD, STATE_FIELD, ...) \
+    FMU_DERIVATIVE_VECTOR3(NAME, FIELD, STATE_FIELD, __VA_ARGS__), \
+    FMU_REAL_DERIVATIVE(NAME "[4]", FIELD[3], STATE_FIELD[3], __VA_ARGS__)
 #define FMU_MATRIX33_DIAGONAL(ENTRY, NAME, FIELD, D, ...) \
     ENTRY(NAME "[1,1]", FIELD[0][0], D, __VA_ARGS__), \
     ENTRY(NAME "[1,2]", FIELD[0][1], 0.0, __VA_ARGS__), \

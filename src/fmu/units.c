@@ -7,6 +7,7 @@
 const unit_definition UNIT_DEFINITIONS[] = {
     {"1", 0, 0, 0, 0, NULL, 1.0},
     {"s", 0, 0, 1, 0, NULL, 1.0},
+    {"1/s", 0, 0, -1, 0, NULL, 1.0},
     {"m", 0, 1, 0, 0, NULL, 1.0},
     {"rad", 0, 0, 0, 1, "deg", DEGREES_PER_RADIAN},
     {"rad/s", 0, 0, -1, 1, "deg/s", DEGREES_PER_RADIAN},
