@@ -120,6 +120,9 @@ class Description:
         self.guid = root.get("guid")
         self.identifier = root.find("CoSimulation").get("modelIdentifier")
         self.variables = {v.name: v for v in map(Variable, root.find("ModelVariables"))}
+        derivatives = root.find("ModelStructure/Derivatives")
+        self.n_states = 0 if derivatives is None else len(derivatives)
+        self.n_event_indicators = int(root.get("numberOfEventIndicators", "0"))
 
     def of(self, causality=None, type_=None):
         return [v for v in self.variables.values()
@@ -191,13 +194,35 @@ SIGNATURES = {
 FUNCTIONS = tuple(SIGNATURES)  # the 34 functions of FMI 2.0 for co-simulation
 
 
+class EventInfo(ctypes.Structure):
+    _fields_ = [("newDiscreteStatesNeeded", ctypes.c_int), ("terminateSimulation", ctypes.c_int),
+                ("nominalsOfContinuousStatesChanged", ctypes.c_int), ("valuesOfContinuousStatesChanged", ctypes.c_int),
+                ("nextEventTimeDefined", ctypes.c_int), ("nextEventTime", ctypes.c_double)]
+
+
+# the 10 functions of FMI 2.0 for model exchange only
+MODEL_EXCHANGE_SIGNATURES = {
+    "fmi2EnterEventMode": (_c.c_int, [fmi2Component]),
+    "fmi2NewDiscreteStates": (_c.c_int, [fmi2Component, _P(EventInfo)]),
+    "fmi2EnterContinuousTimeMode": (_c.c_int, [fmi2Component]),
+    "fmi2CompletedIntegratorStep": (_c.c_int, [fmi2Component, _c.c_int, _P(_c.c_int), _P(_c.c_int)]),
+    "fmi2SetTime": (_c.c_int, [fmi2Component, _c.c_double]),
+    "fmi2SetContinuousStates": (_c.c_int, [fmi2Component, _P(_c.c_double), _c.c_size_t]),
+    "fmi2GetEventIndicators": (_c.c_int, [fmi2Component, _P(_c.c_double), _c.c_size_t]),
+    "fmi2GetContinuousStates": (_c.c_int, [fmi2Component, _P(_c.c_double), _c.c_size_t]),
+    "fmi2GetDerivatives": (_c.c_int, [fmi2Component, _P(_c.c_double), _c.c_size_t]),
+    "fmi2GetNominalsOfContinuousStates": (_c.c_int, [fmi2Component, _P(_c.c_double), _c.c_size_t]),
+}
+MODEL_EXCHANGE_FUNCTIONS = tuple(MODEL_EXCHANGE_SIGNATURES)
+
+
 @functools.lru_cache(maxsize=None)
 def library(model):
     """The FMU binary of `model`, loaded RTLD_LOCAL, with every FMI function typed."""
     folder = unpacked(model)
     binary = folder / "binaries" / "linux64" / f"{description(model).identifier}.so"
     dll = ctypes.CDLL(str(binary), mode=os.RTLD_NOW | os.RTLD_LOCAL)
-    for name, (restype, argtypes) in SIGNATURES.items():
+    for name, (restype, argtypes) in (SIGNATURES | MODEL_EXCHANGE_SIGNATURES).items():
         function = getattr(dll, name)
         function.restype = restype
         function.argtypes = argtypes
@@ -324,6 +349,38 @@ class Instance:
         value = ctypes.c_int()
         status = self.dll.fmi2GetInteger(self.c, vr_array([self.vr(name)]), 1, ctypes.byref(value))
         return status, value.value
+
+    # -- model exchange
+    def states(self, count=None):
+        """(status, [x]) of fmi2GetContinuousStates for `count` states (default: the FMU's)."""
+        n = self.description.n_states if count is None else count
+        x = (ctypes.c_double * max(n, 1))()
+        status = self.dll.fmi2GetContinuousStates(self.c, x, n)
+        return status, list(x)[:n]
+
+    def set_states(self, x):
+        return self.dll.fmi2SetContinuousStates(self.c, (ctypes.c_double * max(len(x), 1))(*x), len(x))
+
+    def derivatives(self, count=None):
+        n = self.description.n_states if count is None else count
+        dx = (ctypes.c_double * max(n, 1))()
+        status = self.dll.fmi2GetDerivatives(self.c, dx, n)
+        return status, list(dx)[:n]
+
+    def event_indicators(self, count=None):
+        n = self.description.n_event_indicators if count is None else count
+        z = (ctypes.c_double * max(n, 1))()
+        status = self.dll.fmi2GetEventIndicators(self.c, z, n)
+        return status, list(z)[:n]
+
+    def new_discrete_states(self):
+        """(status, EventInfo)."""
+        info = EventInfo()
+        status = self.dll.fmi2NewDiscreteStates(self.c, ctypes.byref(info))
+        return status, info
+
+    def set_time(self, time):
+        return self.dll.fmi2SetTime(self.c, time)
 
     def real_status(self, kind=fmi2LastSuccessfulTime):
         value = ctypes.c_double(math.nan)
