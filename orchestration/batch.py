@@ -71,8 +71,9 @@ from pathlib import Path
 import numpy as np
 from fmpy.fmi2 import fmi2Discard
 
-from .master import (Master, ParameterError, SetupError, SimulationStopped, convert,
+from .master import (INTERFACES, Master, ParameterError, SetupError, SimulationStopped, convert,
                      settable_variable, split_name)
+from .model_exchange import DEFAULT_RTOL, ModelExchangeMaster
 from .metrics import summarize
 from .scenario import ORDERINGS, load_scenario
 
@@ -110,15 +111,29 @@ class RunSpec:
 
 @dataclass
 class RunOptions:
-    """Options shared by every run of a batch; None: the scenario's."""
+    """Options shared by every run of a batch; None: the scenario's (solver and rtol: those
+    of model_exchange). interface: "co-simulation" or "model-exchange"."""
     step_size: float | None = None
     stop_time: float | None = None
     ordering: str | None = None
     record_interval: int | None = None
+    interface: str = "co-simulation"
+    solver: str | None = None
+    rtol: float | None = None
 
     def as_dict(self):
-        return {"step_size": self.step_size, "stop_time": self.stop_time,
-                "ordering": self.ordering, "record_interval": self.record_interval}
+        """The keyword arguments of the master's run()."""
+        options = {"step_size": self.step_size, "stop_time": self.stop_time,
+                   "ordering": self.ordering, "record_interval": self.record_interval}
+        if self.interface == "model-exchange":
+            options.update({"solver": self.solver or "cvode", "rtol": self.rtol or DEFAULT_RTOL})
+        return options
+
+    def master(self, scenario):
+        """A master of `scenario` for the interface."""
+        if self.interface not in INTERFACES:
+            raise ValueError(f"interface {self.interface!r} is not one of {', '.join(INTERFACES)}.")
+        return ModelExchangeMaster(scenario) if self.interface == "model-exchange" else Master(scenario)
 
 
 @dataclass
@@ -447,10 +462,10 @@ _SESSIONS = {}      # (payload key, thread id) -> _Kept
 _SESSIONS_LOCK = threading.Lock()
 
 
-def _kept_session(payload):
-    """This process's (and thread's) Master of the payload's scenario, made once from the
-    FMU files written to a folder named after their hash."""
-    key = (payload.key, threading.get_ident())
+def _kept_session(payload, options):
+    """This process's (and thread's) master of the payload's scenario for the interface of
+    `options`, made once from the FMU files written to a folder named after their hash."""
+    key = (payload.key, options.interface, threading.get_ident())
     with _SESSIONS_LOCK:
         kept = _SESSIONS.get(key)
     if kept is None:
@@ -466,7 +481,7 @@ def _kept_session(payload):
             sources[component] = str(path)
         scenario = replace(payload.scenario, components=[
             replace(c, source=sources[c.name]) for c in payload.scenario.components])
-        kept = _Kept(Master(scenario))
+        kept = _Kept(options.master(scenario))
         with _SESSIONS_LOCK:
             if not _SESSIONS:
                 atexit.register(close_sessions)
@@ -495,7 +510,7 @@ def close_sessions():
 def _run_chunk(payload, specs, options):
     """A Dask task: the rows of `specs`."""
     while True:
-        kept = _kept_session(payload)
+        kept = _kept_session(payload, options)
         with kept.lock:
             if kept.closed:         # closed between the look-up and the lock: a new one
                 continue
@@ -555,7 +570,7 @@ def run_batch(scenario, specs, options=None, workers=None, scheduler=None, progr
             progress(len(rows), len(specs), row)
 
     if scheduler is None and workers == 0:
-        with Master(scenario) as master:
+        with options.master(scenario) as master:
             check_names(master, parameter_names)
             try:
                 for spec in specs:

@@ -23,7 +23,8 @@ from pathlib import Path
 
 from .batch import (STATUSES, MonteCarloRanges, RunOptions, default_workers, montecarlo_specs,
                     parse_range, parse_vary, run_batch, sweep_specs, write_csv, write_parquet)
-from .master import parse_assignment
+from .master import INTERFACES, parse_assignment
+from .model_exchange import DEFAULT_RTOL, SOLVERS
 from .scenario import ORDERINGS, load_scenario
 
 EXIT_INTERRUPTED = 130
@@ -84,7 +85,27 @@ def add_batch_commands(subparsers):
     mc.set_defaults(command=_montecarlo)
 
 
+def add_interface_options(parser):
+    """--interface, --solver, --rtol: of run, sweep and montecarlo."""
+    parser.add_argument("--interface", choices=INTERFACES, default="co-simulation",
+                        help="co-simulation (the default: fixed communication steps, torque held) "
+                             "or model-exchange (the FMUs' states integrated as one continuous "
+                             "system, the connections evaluated at every instant)")
+    parser.add_argument("--solver", choices=SOLVERS, default="cvode",
+                        help="model exchange: CVode (the default) or a scipy solve_ivp method")
+    parser.add_argument("--rtol", type=float, default=DEFAULT_RTOL, metavar="R",
+                        help=f"model exchange: the solver's relative tolerance (default {DEFAULT_RTOL:g})")
+
+
+def interface_arguments(arguments):
+    """The run() keywords of --interface, --solver, --rtol (none for co-simulation)."""
+    if arguments.interface == "co-simulation":
+        return {}
+    return {"solver": arguments.solver, "rtol": arguments.rtol}
+
+
 def _common_options(parser):
+    add_interface_options(parser)
     parser.add_argument("--set", action="append", default=[], metavar="COMPONENT.VARIABLE=VALUE",
                         help="override a parameter of every run (SI units); may be repeated")
     parser.add_argument("--step", type=float, metavar="H",
@@ -140,7 +161,8 @@ def _montecarlo(arguments):
 def _run(arguments, command, specs, described, scenario=None):
     scenario = scenario or load_scenario(arguments.scenario)
     options = RunOptions(step_size=arguments.step, stop_time=arguments.stop,
-                         ordering=arguments.ordering, record_interval=arguments.record_interval)
+                         ordering=arguments.ordering, record_interval=arguments.record_interval,
+                         interface=arguments.interface, **interface_arguments(arguments))
     out = arguments.out or Path("results") / f"{scenario.name}-{command}"
     reporter = Progress(arguments.progress, f"{scenario.name} {command}", len(specs))
     try:
@@ -160,6 +182,7 @@ def _run(arguments, command, specs, described, scenario=None):
         "command": command, "scenario": scenario.name, **described,
         "set": arguments.set, "step": arguments.step, "stop": arguments.stop,
         "ordering": arguments.ordering, "record_interval": arguments.record_interval,
+        "interface": arguments.interface, **interface_arguments(arguments),
         "runs_planned": batch.runs, "runs_done": len(batch.rows), "counts": counts,
         "interrupted": batch.interrupted, "wall_time_s": round(batch.wall_time, 3),
         "workers": batch.workers, "scheduler": arguments.scheduler,

@@ -8,9 +8,10 @@ from pathlib import Path
 from fmpy.util import write_csv
 from tqdm import tqdm
 
-from .batch_cli import add_batch_commands
+from .batch_cli import add_batch_commands, add_interface_options, interface_arguments
 from .compare import compare_files
 from .master import Master, SetupError, SimulationStopped, parse_assignment
+from .model_exchange import ModelExchangeMaster
 from .metrics import SETTLING_FRACTION, summarize
 from .plots import plot_result
 from .scenario import ORDERINGS, load_scenario, scenario_names
@@ -66,6 +67,7 @@ def _parser():
                      help="record every N-th communication point (default: the scenario's)")
     run.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                      help="folder for the CSV and the figures (default: results)")
+    add_interface_options(run)
     run.set_defaults(command=_run)
 
     compare = commands.add_parser(
@@ -99,7 +101,8 @@ def _list(arguments):
 def _run(arguments):
     overrides = dict(parse_assignment(text) for text in arguments.set)
     scenario = load_scenario(arguments.scenario)
-    with Master(scenario) as master:
+    master_class = ModelExchangeMaster if arguments.interface == "model-exchange" else Master
+    with master_class(scenario) as master:
         bar = tqdm(unit="step", disable=not sys.stderr.isatty(), leave=False, desc=scenario.name)
 
         def progress(done, total):
@@ -111,7 +114,8 @@ def _run(arguments):
         try:
             result = master.run(step_size=arguments.step, stop_time=arguments.stop,
                                 parameters=overrides, ordering=arguments.ordering,
-                                record_interval=arguments.record_interval, progress=progress)
+                                record_interval=arguments.record_interval, progress=progress,
+                                **interface_arguments(arguments))
         except SimulationStopped as stopped:
             result, stop = stopped.result, stopped
         finally:

@@ -60,6 +60,7 @@ from .scenario import ORDERINGS, load_scenario
 STATUS_NAMES = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending")
 
 PROGRESS_UPDATES = 100   # calls of the progress callback per run
+INTERFACES = ("co-simulation", "model-exchange")
 
 
 class ParameterError(ValueError):
@@ -128,6 +129,7 @@ class Result:
     record_interval: int
     parameters: dict
     messages: list
+    interface: str = "co-simulation"   # or "model-exchange"
 
 
 class Model:
@@ -145,10 +147,18 @@ class Model:
         shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
-def simulate(scenario, **options):
+def simulate(scenario, interface="co-simulation", **options):
     """Run `scenario` (a Scenario, a shipped scenario's name or an SSP folder) once; the
-    options are those of Master.run."""
-    with Master(scenario) as master:
+    options are those of Master.run, or with interface="model-exchange" those of
+    model_exchange.ModelExchangeMaster.run."""
+    if interface not in INTERFACES:
+        raise ValueError(f"interface {interface!r} is not one of {', '.join(INTERFACES)}.")
+    if interface == "model-exchange":
+        from .model_exchange import ModelExchangeMaster  # noqa: PLC0415 (it imports this module)
+        master_class = ModelExchangeMaster
+    else:
+        master_class = Master
+    with master_class(scenario) as master:
         return master.run(**options)
 
 
@@ -159,6 +169,8 @@ class Master:
 
     last_messages: the FMUs' log messages of the last run, also of one that raised.
     """
+
+    fmu_class = FMU2Slave   # how the FMUs are instantiated: for co-simulation
 
     def __init__(self, scenario):
         self.scenario = load_scenario(scenario) if isinstance(scenario, (str, Path)) else scenario
@@ -205,6 +217,24 @@ class Master:
         value and SetupError when an FMU fails to initialize (e.g. refuses a combination of
         parameters); SimulationStopped when an FMU ends the run early.
         """
+        step_size, stop_time, ordering, record_interval, n_steps = self._options(
+            step_size, stop_time, ordering, record_interval)
+        values = self.parameter_values(parameters or {})
+
+        self.last_messages = messages = []
+        _route_messages_here()
+        try:
+            loop = self._initialized_loop(stop_time, values, ordering)
+            recorded, failure = loop.run(self.scenario.start_time, step_size, n_steps,
+                                         record_interval, progress)
+        finally:
+            for instance in self._instances.values():
+                instance.end_run()
+        return self._result(recorded, failure, step_size, ordering, record_interval, values)
+
+    def _options(self, step_size, stop_time, ordering, record_interval):
+        """The run's (step_size, stop_time, ordering, record_interval, number of steps), each
+        None taken from the scenario, checked (ValueError)."""
         if not self.models:
             raise ValueError(f"The master of {self.scenario.name!r} is closed.")
         scenario = self.scenario
@@ -220,29 +250,22 @@ class Master:
             raise ValueError(f"ordering {ordering!r} is not one of {', '.join(ORDERINGS)}.")
         if record_interval < 1 or int(record_interval) != record_interval:
             raise ValueError(f"record_interval must be a whole number >= 1, not {record_interval}.")
-        record_interval = int(record_interval)
         n_steps = step_count(scenario.start_time, stop_time, step_size)
-        values = self.parameter_values(parameters or {})
+        return step_size, stop_time, ordering, int(record_interval), n_steps
 
-        self.last_messages = messages = []
-        _route_messages_here()
-        try:
-            loop = self._initialized_loop(stop_time, values, ordering)
-            recorded, failure = loop.run(scenario.start_time, step_size, n_steps,
-                                         record_interval, progress)
-        finally:
-            for instance in self._instances.values():
-                instance.end_run()
-
+    def _result(self, recorded, failure, step_size, ordering, record_interval, values, interface="co-simulation"):
+        """The Result of a run; raises SimulationStopped after a failure (instance name,
+        function, status, time)."""
         result = Result(
-            scenario=scenario.name,
+            scenario=self.scenario.name,
             values=recorded,
             step_size=step_size,
             ordering=ordering,
             record_interval=record_interval,
             parameters={f"{name}.{variable}": value
                         for name, pairs in values.items() for variable, value in pairs},
-            messages=messages)
+            messages=self.last_messages,
+            interface=interface)
         if failure is not None:
             raise SimulationStopped(*failure, result)
         return result
@@ -283,7 +306,7 @@ class Master:
         for component in self.scenario.components:
             instance = self._instances.get(component.name)
             if instance is None:
-                instance = _Instance(component.name, self.models[component.name])
+                instance = _Instance(component.name, self.models[component.name], self.fmu_class)
                 self._instances[component.name] = instance
             instance.start_run(self.last_messages)
             instances.append(instance)
@@ -470,17 +493,17 @@ def _route_messages_here():
 
 
 class _Instance:
-    """One FMU instance, kept for the Master's life: its FMU2Slave (the library, loaded
-    once), its callbacks and log route, the C functions the loop calls and the worst status
-    of the current run."""
+    """One FMU instance, kept for the Master's life: its FMU2Slave (FMU2Model for model
+    exchange; the library loaded once), its callbacks and log route, the C functions the loop
+    calls and the worst status of the current run."""
 
-    def __init__(self, name, model):
+    def __init__(self, name, model, fmu_class=FMU2Slave):
         self.name = name
         self.model = model
         self.messages = []
         self.worst_status = 0
         self.initialized = False
-        self.slave = FMU2Slave(guid=model.description.guid,
+        self.slave = fmu_class(guid=model.description.guid,
                                unzipDirectory=model.unzipdir,
                                modelIdentifier=model.description.coSimulation.modelIdentifier,
                                instanceName=name)

@@ -534,7 +534,7 @@ def build_folder(variant):
     return Path(os.environ.get(variable) or REPOSITORY / default)
 
 
-def build_harnesses(variant, targets=("fmu_cycles", "fmu_threads")):
+def build_harnesses(variant, targets=("fmu_cycles", "fmu_me_cycles", "fmu_threads")):
     """Configures (once) and builds the tests/c targets of a build variant; the
     folder. The build is incremental: a no-op when nothing changed."""
     import subprocess  # noqa: PLC0415

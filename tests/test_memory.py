@@ -12,6 +12,10 @@ paths (bad arguments, bad blobs, double frees, NULL loggers, ...):
   build-asan/ or $ATTITUDE_ASAN_BUILD): no report, LeakSanitizer included;
 * the libFuzzer targets (clang) replay their seed corpus once.
 
+tests/c/fmu_me_cycles.c runs the same cycles for model exchange (an explicit Euler
+importer: states, derivatives, event indicators, event mode, FMU state) and the error
+paths of the model-exchange functions, under both tools.
+
 Counts (cycles x steps) are reduced for CI and can be raised through the
 environment: ROBUSTNESS_VALGRIND_CYCLES / _STEPS (default 50 x 200),
 ROBUSTNESS_ASAN_CYCLES / _STEPS (default 200 x 1000). The full 1000 x 1000
@@ -100,6 +104,21 @@ def test_cycles_under_valgrind_memcheck(plain_build, fmu_folders, tmp_path):
 
 
 @pytest.mark.skipif(not VALGRIND, reason="valgrind is not installed (Debian: apt-get install valgrind)")
+def test_model_exchange_cycles_under_valgrind_memcheck(plain_build, fmu_folders, tmp_path):
+    cycles, steps = _count("ROBUSTNESS_VALGRIND_CYCLES", 50), _count("ROBUSTNESS_VALGRIND_STEPS", 200)
+    log = tmp_path / "memcheck-me.log"
+    run = _valgrind([str(harness_path(plain_build, "fmu_me_cycles")), "--cycles", cycles, "--steps", steps,
+                     *fmu_folders], log)
+    text, errors, definitely, indirectly = _valgrind_summary(log)
+    assert run.returncode == 0, f"{run.stdout}\n{run.stderr}\n{text[-4000:]}"
+    for model in MODELS:
+        assert f"fmu_me_cycles: {model}: {cycles} cycles x {steps} steps + error paths: OK" in run.stdout
+    assert errors and errors.group(1) == "0", text[-4000:]
+    assert "All heap blocks were freed" in text or (
+        definitely and definitely.group(1) == "0" and indirectly and indirectly.group(1) == "0"), text[-4000:]
+
+
+@pytest.mark.skipif(not VALGRIND, reason="valgrind is not installed (Debian: apt-get install valgrind)")
 def test_threads_under_valgrind_memcheck(plain_build, fmu_folders, tmp_path):
     log = tmp_path / "memcheck-threads.log"
     run = _valgrind([str(harness_path(plain_build, "fmu_threads")), "--threads", "4", "--steps", "100",
@@ -137,6 +156,19 @@ def test_cycles_under_address_and_undefined_behaviour_sanitizers(asan_build):
     for model in MODELS:
         assert f"fmu_cycles: {model}: {cycles} cycles x {steps} steps + every function in every state + " \
                f"error paths: OK" in run.stdout
+
+
+def test_model_exchange_cycles_under_address_and_undefined_behaviour_sanitizers(asan_build):
+    cycles, steps = _count("ROBUSTNESS_ASAN_CYCLES", 200), _count("ROBUSTNESS_ASAN_STEPS", 1000)
+    run = subprocess.run([str(harness_path(asan_build, "fmu_me_cycles")), "--cycles", cycles, "--steps", steps,
+                          *staged_fmu_folders(asan_build)],
+                         capture_output=True, text=True, timeout=900, env={**os.environ, **ASAN_ENVIRONMENT})
+    report = run.stdout + run.stderr
+    assert run.returncode == 0, report[-6000:]
+    assert "ERROR: AddressSanitizer" not in report and "ERROR: LeakSanitizer" not in report
+    assert "runtime error" not in report  # UBSan
+    for model in MODELS:
+        assert f"fmu_me_cycles: {model}: {cycles} cycles x {steps} steps + error paths: OK" in run.stdout
 
 
 def test_threads_under_address_and_undefined_behaviour_sanitizers(asan_build):

@@ -158,7 +158,8 @@ fmu_status controller_outputs(void *data, double time, const fmu_instance *insta
     double value, limit;
     const char *why = singularity(d, p, &value, &limit);
     if (!why) return FMU_OK;
-    fmu_log(instance, FMU_WARNING, "%s (%g > %g) at t = %.17g s; the next step will be discarded", why, value, limit,
+    fmu_log(instance, FMU_WARNING, "%s (%g > %g) at t = %.17g s; the next step (co-simulation) or the event (model "
+            "exchange) ends the run", why, value, limit,
             time);
     return FMU_WARNING;
 }

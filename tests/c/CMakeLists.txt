@@ -3,6 +3,7 @@
 # their unpacked folders, as an importer does.
 #
 #   fmu_cycles   memory / UB workload (valgrind, ASan+UBSan)
+#   fmu_me_cycles  the same for model exchange
 #   fmu_threads  N instances in N threads against serial runs
 #   fuzz_state, fuzz_calls   libFuzzer targets (clang, -DATTITUDE_FUZZ=ON)
 #
@@ -26,11 +27,15 @@ add_dependencies(fmu_harness SpacecraftPlant_fmu AttitudeController_fmu)
 add_executable(fmu_cycles fmu_cycles.c)
 target_link_libraries(fmu_cycles PRIVATE fmu_harness)
 
+add_executable(fmu_me_cycles fmu_me_cycles.c)
+target_link_libraries(fmu_me_cycles PRIVATE fmu_harness)
+
 add_executable(fmu_threads fmu_threads.c)
 target_link_libraries(fmu_threads PRIVATE fmu_harness Threads::Threads)
 
 enable_testing()
 add_test(NAME fmu_cycles COMMAND fmu_cycles --cycles 50 --steps 200 ${PLANT_FMU_FOLDER} ${CONTROLLER_FMU_FOLDER})
+add_test(NAME fmu_me_cycles COMMAND fmu_me_cycles --cycles 20 --steps 200 ${PLANT_FMU_FOLDER} ${CONTROLLER_FMU_FOLDER})
 add_test(NAME fmu_threads COMMAND fmu_threads --threads 8 --steps 500 ${PLANT_FMU_FOLDER} ${CONTROLLER_FMU_FOLDER})
 
 if(ATTITUDE_FUZZ)

@@ -333,8 +333,8 @@ static void bad_arguments(const model_view *view)
                 "fmi2Instantiate(NULL name)");
     EXPECT_TRUE(lib->Instantiate("", fmi2CoSimulation, lib->guid, lib->resource_uri, &callbacks, 0, 0) == NULL,
                 "fmi2Instantiate(empty name)");
-    EXPECT_TRUE(lib->Instantiate("x", fmi2ModelExchange, lib->guid, lib->resource_uri, &callbacks, 0, 0) == NULL,
-                "fmi2Instantiate(model exchange)");
+    EXPECT_TRUE(lib->Instantiate("x", (fmi2Type)2, lib->guid, lib->resource_uri, &callbacks, 0, 0) == NULL,
+                "fmi2Instantiate(an fmuType that is neither interface)");
     EXPECT_TRUE(lib->Instantiate("x", fmi2CoSimulation, "{wrong}", lib->resource_uri, &callbacks, 0, 0) == NULL,
                 "fmi2Instantiate(wrong GUID)");
     EXPECT_TRUE(lib->Instantiate("x", fmi2CoSimulation, NULL, lib->resource_uri, &callbacks, 0, 0) == NULL,

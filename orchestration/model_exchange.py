@@ -1,0 +1,347 @@
+"""The scenario's FMUs as one continuous system under FMI 2.0 model exchange.
+
+The FMUs are instantiated for model exchange and initialized as the co-simulation master
+does (parameters, the Gauss–Seidel exchange in initialization mode). Then one solver
+integrates the continuous states of every FMU together (for the shipped scenarios: the
+plant's 7), and at every evaluation of the derivatives or of the event indicators at
+(t, x) the master sets t and x and makes the exchange of the connections in the SSD's
+order (plant outputs → controller inputs, controller M_c → plant inputs), so the torque
+is that of the current state: the paper's continuous closed loop, no hold.
+
+Solvers: "cvode" (SUNDIALS CVode through fmpy.sundials, BDF, the default) or one of
+scipy.integrate.solve_ivp's methods ("DOP853", "RK45", "Radau", "BDF", "LSODA"), each
+with the relative tolerance rtol and the absolute tolerances rtol × the FMUs' nominal
+values of the states. A sign change of an event indicator stops the solver at its root;
+the FMUs then get event mode and fmi2NewDiscreteStates (the MRP shadow-set switch), and
+the solver starts again from the states they give. terminateSimulation (an attitude at
+gammaMax or qNormMax) ends the run: SimulationStopped, with the result up to that time.
+
+Results are those of the co-simulation master (master.Result, the same columns), recorded
+at every record_interval-th point of the step_size grid (and at the end) by the same
+calls: exchange, then every Real output.
+"""
+
+import ctypes
+from ctypes import POINTER, byref, c_double, c_int, c_size_t, c_void_p
+
+import numpy as np
+from fmpy.fmi2 import FMU2Model, fmi2EventInfo, fmi2Warning
+from scipy.integrate import solve_ivp
+
+from .master import PROGRESS_UPDATES, Master, _Loop
+
+SOLVERS = ("cvode", "DOP853", "RK45", "Radau", "BDF", "LSODA")
+DEFAULT_RTOL = 1e-10
+CONTINUE, RETRY, FAIL = 0, 1, -1     # what a failed evaluation tells the solver
+
+
+class ModelExchangeMaster(Master):
+    """The master of one scenario for model exchange: Master's life cycle (instances kept,
+    reset between runs), parameters and results; run() integrates instead of stepping."""
+
+    fmu_class = FMU2Model
+
+    def run(self, step_size=None, stop_time=None, parameters=None, ordering=None,
+            record_interval=None, progress=None, solver="cvode", rtol=DEFAULT_RTOL):
+        """Integrate from the scenario's start time to `stop_time`; the options are those of
+        Master.run but `ordering` (the exchange is instantaneous: None or the scenario's),
+        and step_size only sets the grid the results are recorded on. solver: one of
+        SOLVERS; rtol: its relative tolerance."""
+        if solver not in SOLVERS:
+            raise ValueError(f"solver {solver!r} is not one of {', '.join(SOLVERS)}.")
+        if not (0.0 < rtol < 1.0):
+            raise ValueError(f"rtol must lie in (0, 1), not {rtol!r}.")
+        if ordering is not None and ordering != self.scenario.ordering:
+            raise ValueError("ordering applies to co-simulation; model exchange evaluates the "
+                             "connections at every instant.")
+        step_size, stop_time, ordering, record_interval, n_steps = self._options(
+            step_size, stop_time, None, record_interval)
+        values = self.parameter_values(parameters or {})
+        self.last_messages = []
+        try:
+            loop = self._initialized_loop(stop_time, values, "gauss-seidel")
+            system = _System(loop, list(self._instances.values()))
+            times = _record_times(self.scenario.start_time, step_size, n_steps, record_interval)
+            run = _cvode_run if solver == "cvode" else _solve_ivp_run
+            recorded, failure = run(system, times, solver, rtol, progress)
+        finally:
+            for instance in self._instances.values():
+                instance.end_run()
+        return self._result(recorded, failure, step_size, f"continuous ({solver}, rtol {rtol:g})",
+                            record_interval, values, interface="model-exchange")
+
+
+def _record_times(start_time, step_size, n_steps, record_interval):
+    """The recorded points: every record_interval-th of the grid, and the last one."""
+    steps = list(range(0, n_steps + 1, record_interval))
+    if steps[-1] != n_steps:
+        steps.append(n_steps)
+    return start_time + step_size * np.array(steps, dtype=float)
+
+
+class _System:
+    """The FMUs as one system of states x (every FMU's, in SSD order), derivatives and event
+    indicators z, evaluated through the FMUs' C functions with ctypes arguments built once.
+
+    failure: None, or (instance name, function, status, time) of the first call that
+    returned more than fmi2Warning (or ended the run).
+    """
+
+    def __init__(self, loop, instances):
+        self.loop = loop
+        self.time = loop.time               # c_double, also the recorder's
+        self.instances = instances
+        self.failure = None
+        counts = [(len(i.model.description.derivatives), i.model.description.numberOfEventIndicators)
+                  for i in instances]
+        self.nx = sum(n for n, _ in counts)
+        self.nz = sum(m for _, m in counts)
+        if self.nx == 0:
+            raise ValueError("model exchange needs an FMU with continuous states in the scenario.")
+        self.x, self.dx, self.z = np.zeros(self.nx), np.zeros(self.nx), np.zeros(max(self.nz, 1))
+        self.nominals = np.ones(self.nx)
+        self.set_times, self.set_states, self.get_states, self.get_derivatives = [], [], [], []
+        self.get_indicators, self.get_nominals = [], []
+        x_offset = z_offset = 0
+        for instance, (n, m) in zip(instances, counts):
+            dll, c = instance.slave.dll, instance.component
+            self.set_times.append((dll.fmi2SetTime, (c, self.time), instance))
+            if n:
+                x, dx, nominal = (_pointer(array, x_offset) for array in (self.x, self.dx, self.nominals))
+                self.set_states.append((dll.fmi2SetContinuousStates, (c, x, c_size_t(n)), instance))
+                self.get_states.append((dll.fmi2GetContinuousStates, (c, x, c_size_t(n)), instance))
+                self.get_derivatives.append((dll.fmi2GetDerivatives, (c, dx, c_size_t(n)), instance))
+                self.get_nominals.append((dll.fmi2GetNominalsOfContinuousStates, (c, nominal, c_size_t(n)),
+                                          instance))
+            if m:
+                self.get_indicators.append((dll.fmi2GetEventIndicators,
+                                            (c, _pointer(self.z, z_offset), c_size_t(m)), instance))
+            x_offset += n
+            z_offset += m
+        self.needs_completed_step = [
+            i for i in instances if i.model.description.modelExchange.needsCompletedIntegratorStep]
+
+    def _calls(self, calls):
+        """Run (function, arguments, instance) calls: CONTINUE, or after a failure RETRY
+        (fmi2Discard: the solver may try a shorter step) or FAIL."""
+        for function, arguments, instance in calls:
+            status = function(*arguments)
+            if status > fmi2Warning:
+                if self.failure is None or self.failure[2] <= status:
+                    self.failure = instance.failed(function.__name__, status, self.time.value)
+                return RETRY if status == 2 else FAIL
+        return CONTINUE
+
+    def _at(self, time):
+        """The FMUs at `time` with the states self.x, the connections exchanged."""
+        self.time.value = time
+        return (self._calls(self.set_times) or self._calls(self.set_states)
+                or self._calls(self.loop.gauss_seidel))
+
+    def start(self, time):
+        """After initialization at `time` (event mode): the event iteration, continuous-time
+        mode, the states and nominals into x and nominals; False after a failure or the end."""
+        self.time.value = time
+        return self._discrete_iteration(time) and self._calls(self.get_nominals) == CONTINUE
+
+    def derivatives(self, time):
+        """dx at (time, x): CONTINUE, RETRY or FAIL."""
+        code = self._at(time) or self._calls(self.get_derivatives)
+        if code == CONTINUE:
+            self.failure = None   # a discarded trial step that the solver has retried
+        return code
+
+    def indicators(self, time):
+        """z at (time, x): CONTINUE, RETRY or FAIL."""
+        return self._at(time) or self._calls(self.get_indicators)
+
+    def record(self, time):
+        """The row at (time, x): the exchange, every output, into the recorder's table."""
+        self.time.value = time
+        return self._calls(self.set_times) or self._calls(self.set_states) or self._calls(self.loop.record_last)
+
+    def record_last(self):
+        """The row where an event ended the run: the FMUs hold its time and states already
+        (and, in event mode, refuse new states)."""
+        return self._calls(self.loop.record_last)
+
+    def completed_step(self):
+        """fmi2CompletedIntegratorStep of the FMUs that need it: True when one asks for an event."""
+        event, terminate = c_int(0), c_int(0)
+        asked = False
+        for instance in self.needs_completed_step:
+            function = instance.slave.dll.fmi2CompletedIntegratorStep
+            if self._calls([(function, (instance.component, c_int(1), byref(event), byref(terminate)),
+                             instance)]) != CONTINUE:
+                return True
+            asked = asked or bool(event.value) or bool(terminate.value)
+        return asked
+
+    def event(self, time):
+        """Event mode at (time, x) for every FMU, fmi2NewDiscreteStates until none needs
+        another iteration, continuous-time mode; x the states after it. False when an FMU
+        ends the run (terminateSimulation, noted as the failure) or a call fails."""
+        entering = [(i.slave.dll.fmi2EnterEventMode, (i.component,), i) for i in self.instances]
+        return self._at(time) == CONTINUE and self._calls(entering) == CONTINUE and self._discrete_iteration(time)
+
+    def _discrete_iteration(self, time):
+        """In event mode: fmi2NewDiscreteStates of every FMU, the exchange, again until no
+        FMU needs another iteration; then continuous-time mode and x the states."""
+        info = fmi2EventInfo()
+        discrete = [(i.slave.dll.fmi2NewDiscreteStates, (i.component, byref(info)), i) for i in self.instances]
+        leaving = [(i.slave.dll.fmi2EnterContinuousTimeMode, (i.component,), i) for i in self.instances]
+        again = True
+        while again:
+            again = False
+            for call in discrete:
+                if self._calls([call]) != CONTINUE:
+                    return False
+                if info.terminateSimulation:
+                    instance = call[2]
+                    self.failure = instance.failed("fmi2NewDiscreteStates (terminateSimulation)", fmi2Warning,
+                                                   time)
+                    return False
+                again = again or bool(info.newDiscreteStatesNeeded)
+            if self._calls(self.loop.gauss_seidel) != CONTINUE:
+                return False
+        return self._calls(leaving) == CONTINUE and self._calls(self.get_states) == CONTINUE
+
+
+def _pointer(array, offset):
+    """A double* to array[offset:] (the array must outlive it)."""
+    return ctypes.cast(c_void_p(array.ctypes.data + offset * array.itemsize), POINTER(c_double))
+
+
+class _Recording:
+    """The table of a run's recorded rows (the loop's recorder fills it) and its progress."""
+
+    def __init__(self, system, times, progress):
+        self.system = system
+        self.times = times
+        self.progress = progress
+        self.every = max(1, len(times) // PROGRESS_UPDATES)
+        columns = system.loop.columns
+        self.values = np.zeros(len(times), dtype=[(name, np.float64) for name in columns])
+        system.loop.recorder.start(self.values.view(np.float64).reshape(len(times), len(columns)))
+
+    def row(self, k, time):
+        """Record row k at `time`; False after a failure."""
+        if self.progress is not None and k % self.every == 0:
+            self.progress(k, len(self.times) - 1)
+        return self.system.record(time) == CONTINUE
+
+    def last_row(self):
+        """Record the row of the event that ended the run; the result."""
+        self.system.record_last()
+        return self.result()
+
+    def result(self):
+        """(values recorded, failure or None)."""
+        rows = self.system.loop.recorder.rows
+        if self.system.failure is None and self.progress is not None:
+            self.progress(len(self.times) - 1, len(self.times) - 1)
+        return self.values[:rows], self.system.failure
+
+
+def _cvode_run(system, times, solver, rtol, progress):
+    """CVode from times[0], stopping at every recorded time and at every root."""
+    from fmpy.sundials import CVodeSolver                 # noqa: PLC0415 (loads SUNDIALS)
+    from fmpy.sundials.nvector_serial import NV_DATA_S    # noqa: PLC0415
+
+    class CVode(CVodeSolver):
+        """fmpy's CVodeSolver on the system: the right-hand side and the roots tell CVode
+        of a failed evaluation (a retry after fmi2Discard, the end after fmi2Error)."""
+
+        def f(self, t, y, ydot, user_data):
+            ctypes.memmove(system.x.ctypes.data, NV_DATA_S(y), system.nx * 8)
+            code = system.derivatives(t)
+            ctypes.memmove(NV_DATA_S(ydot), system.dx.ctypes.data, system.nx * 8)
+            return code
+
+        def g(self, t, y, gout, user_data):
+            ctypes.memmove(system.x.ctypes.data, NV_DATA_S(y), system.nx * 8)
+            code = system.indicators(t)
+            ctypes.memmove(gout, system.z.ctypes.data, system.nz * 8)
+            return code
+
+    def get_x(px, nx):
+        ctypes.memmove(px, system.x.ctypes.data, nx * 8)
+
+    def set_x(px, nx):
+        ctypes.memmove(system.x.ctypes.data, px, nx * 8)
+
+    def get_nominals(px, nx):
+        ctypes.memmove(px, system.nominals.ctypes.data, nx * 8)
+
+    recording = _Recording(system, times, progress)
+    if not system.start(times[0]) or not recording.row(0, times[0]):
+        return recording.result()
+    cvode = CVode(nx=system.nx, nz=system.nz, get_x=get_x, set_x=set_x, get_dx=None, get_z=None,
+                  get_nominals=get_nominals, set_time=None, input=None, startTime=times[0],
+                  maxStep=(times[-1] - times[0]) / 50.0, relativeTolerance=rtol, maxNumSteps=100000)
+    time = times[0]
+    for k, target in enumerate(times[1:], start=1):
+        while time < target:
+            try:
+                root, _, time = cvode.step(time, target)
+            except (RuntimeError, TypeError):  # CVode gave up (fmpy formats its error info)
+                if system.failure is None:
+                    system.failure = (system.instances[0].name, "CVode", 3, time)
+                return recording.result()
+            if (system.completed_step() or root) and not system.event(time):
+                return recording.last_row()
+            if root:
+                cvode.reset(time)
+        if not recording.row(k, target):
+            break
+    return recording.result()
+
+
+def _solve_ivp_run(system, times, method, rtol, progress):
+    """scipy's solve_ivp from times[0] to the end, restarted at every event."""
+    recording = _Recording(system, times, progress)
+    if not system.start(times[0]) or not recording.row(0, times[0]):
+        return recording.result()
+
+    def derivatives(t, x):
+        system.x[:] = x
+        if system.derivatives(t) != CONTINUE:
+            raise _Failed
+        return system.dx.copy()
+
+    def indicator(i):
+        def z(t, x):
+            system.x[:] = x
+            if system.indicators(t) != CONTINUE:
+                raise _Failed
+            return system.z[i]
+        z.terminal = True
+        return z
+
+    events = [indicator(i) for i in range(system.nz)]
+    time, k = times[0], 1
+    while k < len(times):
+        try:
+            solution = solve_ivp(derivatives, (time, times[-1]), system.x.copy(), method=method, rtol=rtol,
+                                 atol=rtol * system.nominals, t_eval=times[k:], events=events or None)
+        except _Failed:
+            return recording.result()
+        for t, x in zip(solution.t, np.reshape(solution.y, (system.nx, -1)).T):
+            system.x[:] = x
+            if not recording.row(k, t):
+                return recording.result()
+            k += 1
+        if solution.status != 1:
+            if solution.status < 0 and system.failure is None:
+                system.failure = (system.instances[0].name, f"solve_ivp ({solution.message})", 3, time)
+            break
+        time = min(t_events[0] for t_events in solution.t_events if len(t_events))
+        system.x[:] = next(y[0] for t_events, y in zip(solution.t_events, solution.y_events)
+                           if len(t_events) and t_events[0] == time)
+        if not system.event(time):
+            return recording.last_row()
+    return recording.result()
+
+
+class _Failed(Exception):
+    """An FMU call failed inside solve_ivp (the failure is noted in the system)."""
