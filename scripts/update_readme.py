@@ -21,12 +21,22 @@ README = Path(__file__).resolve().parents[1] / "README.md"
 
 
 def grouped_name(name):
-    """"M_c[2]" -> ("M_c", 2); "J[1,2]" -> ("J", None); "tau" -> ("tau", None)"""
-    match = re.fullmatch(r"(.+)\[(\d+)\]", name)
+    """"M_c[2]" -> ("M_c", "2"); "J[1,2]" -> ("J", "1,2"); "der(omega[2])" -> ("der(omega)", "2");
+    "tau" -> ("tau", None)"""
+    match = re.fullmatch(r"der\((.+)\[([\d,]+)\]\)", name)
     if match:
-        return match.group(1), int(match.group(2))
-    match = re.fullmatch(r"(.+)\[\d+,\d+\]", name)
-    return (match.group(1), None) if match else (name, None)
+        return f"der({match.group(1)})", match.group(2)
+    match = re.fullmatch(r"(.+)\[([\d,]+)\]", name)
+    return (match.group(1), match.group(2)) if match else (name, None)
+
+
+def shown_name(base, first, last):
+    """The name of a group of scalars: "M_c[1..3]", "J[1,1..3,3]", "der(omega[1..3])"."""
+    if first is None:
+        return base
+    inner = base[4:-1] if base.startswith("der(") else base
+    text = f"{inner}[{first}..{last}]"
+    return f"der({text})" if base.startswith("der(") else text
 
 
 def type_text(variable, description):
@@ -49,14 +59,14 @@ def interface_table(model):
     description = fmpy.read_model_description(str(fmu_path(model)))
     rows = {}
     for v in description.modelVariables:
-        base, _ = grouped_name(v.name)
-        row = rows.setdefault(base, {"names": [], "variable": v, "starts": []})
-        row["names"].append(v.name)
+        base, index = grouped_name(v.name)
+        row = rows.setdefault(base, {"indices": [], "variable": v, "starts": []})
+        row["indices"].append(index)
         row["starts"].append(v.start)
     lines = ["| name | causality | unit / type | start | description |", "|---|---|---|---|---|"]
     for base, row in rows.items():
-        v, names = row["variable"], row["names"]
-        shown = base if len(names) == 1 else f"{base}[{names[0][len(base) + 1:-1]}..{names[-1][len(base) + 1:-1]}]"
+        v, indices = row["variable"], row["indices"]
+        shown = base if len(indices) == 1 and indices[0] is None else shown_name(base, indices[0], indices[-1])
         lines.append(f"| `{shown}` | {v.causality} | {type_text(v, description)} | "
                      f"{start_text(row['starts'])} | {(v.description or '').replace('|', chr(92) + '|')} |")
     return "\n".join(lines)

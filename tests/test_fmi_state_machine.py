@@ -375,38 +375,34 @@ def _id(case):
     return f"{model}-{row}-{state}"
 
 
-@pytest.mark.parametrize("case", CASES, ids=[_id(case) for case in CASES])
-def test_call_sequence(case):
-    model, row, state = case
-    library(model)  # extracted and loaded once, in this process, before the fork
-    result = run_isolated(run_case, model, row, state, timeout=60)
+def check_cell(model, row, state, result, allowed, refused_by_variable, not_supported, error_state):
+    """Checks what every interface's matrix checks alike: the functions without an instance,
+    the NULL instance of startAndEnd, an illegal call, a call the variable's causality
+    refuses, an optional capability not supported. True when that settled the cell; False
+    for an allowed call the matrix checks itself (its messages then hold no refusal)."""
     status, messages = result["status"], result["messages"]
     function = row.split("(")[0]
-    allowed = state in ALLOWED.get(row, VARIANT_ALLOWED.get(row, set()))
     texts = [text for _, _, text in messages]
-
     if row in ("fmi2GetTypesPlatform", "fmi2GetVersion"):
         assert result["details"] == ("default" if row == "fmi2GetTypesPlatform" else "2.0")
-        return
+        return True
     if row == "fmi2Instantiate":
         # the call creates a new instance, which is always in startAndEnd before; from
         # the other columns: another instance can be made while this one is in `state`
         assert result["details"] is True
         if state != START:
             assert result["after"] == state
-        return
+        return True
     if row == "fmi2FreeInstance":
         assert status is None and not any(s >= fmi2Error for s, _, _ in messages)
-        return
-
+        return True
     if state == START:
         # no instance: nothing to log to; the call must refuse, not crash
         assert status == fmi2Error, f"{row} with a NULL instance returned {status}"
-        return
-
+        return True
     after = result["after"]
     if not allowed:
-        if state in VARIANT_REFUSED_BY_VARIABLE.get(row, set()):
+        if state in refused_by_variable.get(row, set()):
             # the state machine lets the call in; the variable's causality refuses it
             variable = _variables(model)["output" if "output" in row else
                                          "real parameter" if row.startswith("fmi2SetReal") else
@@ -414,21 +410,32 @@ def test_call_sequence(case):
             assert status == fmi2Error
             assert any(t.startswith(f"{function}: {variable} (") and f"cannot be set in state {state}" in t
                        for t in texts), texts
-            assert after == ERROR
-            return
+            assert after == error_state
+            return True
         assert status == fmi2Error, f"{row} in {state} returned {status}, not fmi2Error"
         assert f"{function}: illegal call in state {state}" in texts, texts
         assert all(s == fmi2Error for s, _, _ in messages), messages
         assert after == state, f"an illegal {row} moved the instance from {state} to {after}"
-        return
-
-    # allowed
+        return True
     assert not any("illegal call" in t for t in texts), texts
-    if row in NOT_SUPPORTED:
+    if row in not_supported:
         assert status == fmi2Error
         assert any(t.startswith(f"{row}: not supported") for t in texts), texts
-        assert after == ERROR
+        assert after == error_state
+        return True
+    return False
+
+
+@pytest.mark.parametrize("case", CASES, ids=[_id(case) for case in CASES])
+def test_call_sequence(case):
+    model, row, state = case
+    library(model)  # extracted and loaded once, in this process, before the fork
+    result = run_isolated(run_case, model, row, state, timeout=60)
+    allowed = state in ALLOWED.get(row, VARIANT_ALLOWED.get(row, set()))
+    if check_cell(model, row, state, result, allowed, VARIANT_REFUSED_BY_VARIABLE, NOT_SUPPORTED, ERROR):
         return
+    status, messages, after = result["status"], result["messages"], result["after"]
+    texts = [text for _, _, text in messages]
     if row in STATUS_RESULT:
         assert status == STATUS_RESULT[row], (status, texts)
         if status == fmi2Discard:

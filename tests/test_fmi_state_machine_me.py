@@ -18,8 +18,8 @@ import ctypes
 import pytest
 
 from fmu_fixtures import (FUNCTIONS, MODEL_EXCHANGE_FUNCTIONS, MODELS, EventInfo, fmi2Error, fmi2ModelExchange,
-                          fmi2OK, Instance, library, run_isolated, vr_array)
-from test_fmi_state_machine import _call, _null_call, _probe, _variables
+                          fmi2OK, Instance, library, run_isolated)
+from test_fmi_state_machine import _call, _null_call, _probe, check_cell
 
 START, INSTANTIATED, INITIALIZATION, EVENT, CONTINUOUS, TERMINATED, ERROR = (
     "startAndEnd", "instantiated", "initializationMode", "eventMode", "continuousTimeMode", "terminated", "error")
@@ -203,48 +203,11 @@ def test_call_sequence(case):
     model, row, state = case
     library(model)
     result = run_isolated(run_case, model, row, state, timeout=60)
-    status, messages = result["status"], result["messages"]
-    function = row.split("(")[0]
     allowed = state in ALLOWED.get(row, VARIANT_ALLOWED.get(row, set()))
-    texts = [text for _, _, text in messages]
-
-    if row in ("fmi2GetTypesPlatform", "fmi2GetVersion"):
-        assert result["details"] == ("default" if row == "fmi2GetTypesPlatform" else "2.0")
+    if check_cell(model, row, state, result, allowed, VARIANT_REFUSED_BY_VARIABLE, NOT_SUPPORTED, ERROR):
         return
-    if row == "fmi2Instantiate":
-        assert result["details"] is True
-        if state != START:
-            assert result["after"] == state
-        return
-    if row == "fmi2FreeInstance":
-        assert status is None and not any(s >= fmi2Error for s, _, _ in messages)
-        return
-    if state == START:
-        assert status == fmi2Error, f"{row} with a NULL instance returned {status}"
-        return
-
-    after = result["after"]
-    if not allowed:
-        if state in VARIANT_REFUSED_BY_VARIABLE.get(row, set()):
-            variable = _variables(model)["output" if "output" in row else
-                                         "real parameter" if row.startswith("fmi2SetReal") else
-                                         "enumeration" if "Integer" in row else "boolean"]
-            assert status == fmi2Error
-            assert any(t.startswith(f"{function}: {variable} (") and f"cannot be set in state {state}" in t
-                       for t in texts), texts
-            assert after == ERROR
-            return
-        assert status == fmi2Error, f"{row} in {state} returned {status}, not fmi2Error"
-        assert f"{function}: illegal call in state {state}" in texts, texts
-        assert all(s == fmi2Error for s, _, _ in messages), messages
-        assert after == state, f"an illegal {row} moved the instance from {state} to {after}"
-        return
-
-    assert not any("illegal call" in t for t in texts), texts
-    if row in NOT_SUPPORTED:
-        assert status == fmi2Error and after == ERROR
-        assert any(t.startswith(f"{row}: not supported") for t in texts), texts
-        return
+    status, after = result["status"], result["after"]
+    texts = [text for _, _, text in result["messages"]]
     assert status == fmi2OK, f"{row} in {state} returned {status}: {texts}"
     assert after == TRANSITIONS.get(row, state), f"{row} in {state} left the instance in {after}"
     if row == "fmi2NewDiscreteStates":

@@ -87,33 +87,25 @@ def _valgrind_summary(log):
     return text, errors, definitely, indirectly
 
 
+# the cycle harnesses and what each reports after "N cycles x M steps" of a model
+CYCLE_HARNESSES = {"fmu_cycles": "every function in every state + error paths",   # co-simulation
+                   "fmu_me_cycles": "error paths"}                                 # model exchange
+
+
 @pytest.mark.skipif(not VALGRIND, reason="valgrind is not installed (Debian: apt-get install valgrind)")
-def test_cycles_under_valgrind_memcheck(plain_build, fmu_folders, tmp_path):
+@pytest.mark.parametrize("harness", CYCLE_HARNESSES)
+def test_cycles_under_valgrind_memcheck(plain_build, fmu_folders, tmp_path, harness):
     cycles, steps = _count("ROBUSTNESS_VALGRIND_CYCLES", 50), _count("ROBUSTNESS_VALGRIND_STEPS", 200)
     log = tmp_path / "memcheck.log"
-    run = _valgrind([str(harness_path(plain_build, "fmu_cycles")), "--cycles", cycles, "--steps", steps,
-                     *fmu_folders], log)
-    text, errors, definitely, indirectly = _valgrind_summary(log)
-    assert run.returncode == 0, f"{run.stdout}\n{run.stderr}\n{text[-4000:]}"
-    assert f"{cycles} cycles x {steps} steps + every function in every state + error paths: OK" in run.stdout
-    assert "fmu_cycles: 0 failure(s)" in run.stdout
-    assert errors and errors.group(1) == "0", text[-4000:]
-    # no leak at all ("All heap blocks were freed"), or none definitely / indirectly lost
-    assert "All heap blocks were freed" in text or (
-        definitely and definitely.group(1) == "0" and indirectly and indirectly.group(1) == "0"), text[-4000:]
-
-
-@pytest.mark.skipif(not VALGRIND, reason="valgrind is not installed (Debian: apt-get install valgrind)")
-def test_model_exchange_cycles_under_valgrind_memcheck(plain_build, fmu_folders, tmp_path):
-    cycles, steps = _count("ROBUSTNESS_VALGRIND_CYCLES", 50), _count("ROBUSTNESS_VALGRIND_STEPS", 200)
-    log = tmp_path / "memcheck-me.log"
-    run = _valgrind([str(harness_path(plain_build, "fmu_me_cycles")), "--cycles", cycles, "--steps", steps,
+    run = _valgrind([str(harness_path(plain_build, harness)), "--cycles", cycles, "--steps", steps,
                      *fmu_folders], log)
     text, errors, definitely, indirectly = _valgrind_summary(log)
     assert run.returncode == 0, f"{run.stdout}\n{run.stderr}\n{text[-4000:]}"
     for model in MODELS:
-        assert f"fmu_me_cycles: {model}: {cycles} cycles x {steps} steps + error paths: OK" in run.stdout
+        assert f"{harness}: {model}: {cycles} cycles x {steps} steps + {CYCLE_HARNESSES[harness]}: OK" in run.stdout
+    assert f"{harness}: 0 failure(s)" in run.stdout
     assert errors and errors.group(1) == "0", text[-4000:]
+    # no leak at all ("All heap blocks were freed"), or none definitely / indirectly lost
     assert "All heap blocks were freed" in text or (
         definitely and definitely.group(1) == "0" and indirectly and indirectly.group(1) == "0"), text[-4000:]
 
@@ -144,9 +136,10 @@ ASAN_ENVIRONMENT = {
 }
 
 
-def test_cycles_under_address_and_undefined_behaviour_sanitizers(asan_build):
+@pytest.mark.parametrize("harness", CYCLE_HARNESSES)
+def test_cycles_under_address_and_undefined_behaviour_sanitizers(asan_build, harness):
     cycles, steps = _count("ROBUSTNESS_ASAN_CYCLES", 200), _count("ROBUSTNESS_ASAN_STEPS", 1000)
-    run = subprocess.run([str(harness_path(asan_build, "fmu_cycles")), "--cycles", cycles, "--steps", steps,
+    run = subprocess.run([str(harness_path(asan_build, harness)), "--cycles", cycles, "--steps", steps,
                           *staged_fmu_folders(asan_build)],
                          capture_output=True, text=True, timeout=900, env={**os.environ, **ASAN_ENVIRONMENT})
     report = run.stdout + run.stderr
@@ -154,21 +147,7 @@ def test_cycles_under_address_and_undefined_behaviour_sanitizers(asan_build):
     assert "ERROR: AddressSanitizer" not in report and "ERROR: LeakSanitizer" not in report
     assert "runtime error" not in report  # UBSan
     for model in MODELS:
-        assert f"fmu_cycles: {model}: {cycles} cycles x {steps} steps + every function in every state + " \
-               f"error paths: OK" in run.stdout
-
-
-def test_model_exchange_cycles_under_address_and_undefined_behaviour_sanitizers(asan_build):
-    cycles, steps = _count("ROBUSTNESS_ASAN_CYCLES", 200), _count("ROBUSTNESS_ASAN_STEPS", 1000)
-    run = subprocess.run([str(harness_path(asan_build, "fmu_me_cycles")), "--cycles", cycles, "--steps", steps,
-                          *staged_fmu_folders(asan_build)],
-                         capture_output=True, text=True, timeout=900, env={**os.environ, **ASAN_ENVIRONMENT})
-    report = run.stdout + run.stderr
-    assert run.returncode == 0, report[-6000:]
-    assert "ERROR: AddressSanitizer" not in report and "ERROR: LeakSanitizer" not in report
-    assert "runtime error" not in report  # UBSan
-    for model in MODELS:
-        assert f"fmu_me_cycles: {model}: {cycles} cycles x {steps} steps + error paths: OK" in run.stdout
+        assert f"{harness}: {model}: {cycles} cycles x {steps} steps + {CYCLE_HARNESSES[harness]}: OK" in run.stdout
 
 
 def test_threads_under_address_and_undefined_behaviour_sanitizers(asan_build):

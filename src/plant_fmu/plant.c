@@ -41,15 +41,20 @@ static void plant_rhs(double time, const double x[], double x_dot[], const void 
     mat3_mul_vec(d->inertia_inverse, torque, &x_dot[set->size]);
 }
 
+/* The set of parameterization, or NULL after logging that it is none. */
+static const attitude_parameterization *integrated_set(const plant_data *d, const fmu_instance *instance)
+{
+    const attitude_parameterization *set = attitude_parameterization_of(d->parameterization);
+    if (!set) fmu_log(instance, FMU_ERROR, "parameterization = %d is not 1..4", d->parameterization);
+    return set;
+}
+
 fmu_status plant_start(void *data, double start_time, const fmu_instance *instance)
 {
     (void)start_time;
     plant_data *d = data;
-    const attitude_parameterization *set = attitude_parameterization_of(d->parameterization);
-    if (!set) {
-        fmu_log(instance, FMU_ERROR, "parameterization = %d is not 1..4", d->parameterization);
-        return FMU_ERROR;
-    }
+    const attitude_parameterization *set = integrated_set(d, instance);
+    if (!set) return FMU_ERROR;
     if (d->reference_frame != FRAME_ORBITAL && d->reference_frame != FRAME_INERTIAL) {
         fmu_log(instance, FMU_ERROR, "referenceFrame = %d is not 1 (orbital) or 2 (inertial)", d->reference_frame);
         return FMU_ERROR;
@@ -88,11 +93,8 @@ fmu_status plant_start(void *data, double start_time, const fmu_instance *instan
 fmu_status plant_outputs(void *data, double time, const fmu_instance *instance)
 {
     plant_data *d = data;
-    const attitude_parameterization *set = attitude_parameterization_of(d->parameterization);
-    if (!set) {
-        fmu_log(instance, FMU_ERROR, "parameterization = %d is not 1..4", d->parameterization);
-        return FMU_ERROR;
-    }
+    const attitude_parameterization *set = integrated_set(d, instance);
+    if (!set) return FMU_ERROR;
     set->to_quaternion(d->attitude, d->lambda);
     if (d->parameterization == ATTITUDE_EULER312) {
         memcpy(d->phi, d->attitude, sizeof d->phi);
@@ -178,11 +180,8 @@ static fmu_status plant_singular(const plant_data *d, const double x[], double t
 fmu_status plant_step(void *data, double time, double step, const fmu_instance *instance)
 {
     plant_data *d = data;
-    const attitude_parameterization *set = attitude_parameterization_of(d->parameterization);
-    if (!set) {
-        fmu_log(instance, FMU_ERROR, "parameterization = %d is not 1..4", d->parameterization);
-        return FMU_ERROR;
-    }
+    const attitude_parameterization *set = integrated_set(d, instance);
+    if (!set) return FMU_ERROR;
     int n_steps;
     if (!substep_count(instance, "internalStep", step, d->internal_step, &n_steps)) return FMU_ERROR;
     const double h = step / n_steps;
@@ -210,11 +209,8 @@ fmu_status plant_step(void *data, double time, double step, const fmu_instance *
 fmu_status plant_derivatives(void *data, double time, const fmu_instance *instance)
 {
     plant_data *d = data;
-    const attitude_parameterization *set = attitude_parameterization_of(d->parameterization);
-    if (!set) {
-        fmu_log(instance, FMU_ERROR, "parameterization = %d is not 1..4", d->parameterization);
-        return FMU_ERROR;
-    }
+    const attitude_parameterization *set = integrated_set(d, instance);
+    if (!set) return FMU_ERROR;
     double x[RK4_MAX_STATES], x_dot[RK4_MAX_STATES];
     memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
     memcpy(&x[set->size], d->omega, sizeof d->omega);
