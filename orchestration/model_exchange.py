@@ -25,7 +25,7 @@ import ctypes
 from ctypes import POINTER, byref, c_double, c_int, c_size_t, c_void_p
 
 import numpy as np
-from fmpy.fmi2 import FMU2Model, fmi2EventInfo, fmi2Warning
+from fmpy.fmi2 import FMU2Model, fmi2Discard, fmi2Error, fmi2EventInfo, fmi2Warning
 from scipy.integrate import solve_ivp
 
 from .master import PROGRESS_UPDATES, Master, _Loop
@@ -129,7 +129,7 @@ class _System:
             if status > fmi2Warning:
                 if self.failure is None or self.failure[2] <= status:
                     self.failure = instance.failed(function.__name__, status, self.time.value)
-                return RETRY if status == 2 else FAIL
+                return RETRY if status == fmi2Discard else FAIL
         return CONTINUE
 
     def _at(self, time):
@@ -286,7 +286,7 @@ def _cvode_run(system, times, solver, rtol, progress):
                 root, _, time = cvode.step(time, target)
             except (RuntimeError, TypeError):  # CVode gave up (fmpy formats its error info)
                 if system.failure is None:
-                    system.failure = (system.instances[0].name, "CVode", 3, time)
+                    system.failure = (system.instances[0].name, "CVode", fmi2Error, time)
                 return recording.result()
             if (system.completed_step() or root) and not system.event(time):
                 return recording.last_row()
@@ -333,7 +333,7 @@ def _solve_ivp_run(system, times, method, rtol, progress):
             k += 1
         if solution.status != 1:
             if solution.status < 0 and system.failure is None:
-                system.failure = (system.instances[0].name, f"solve_ivp ({solution.message})", 3, time)
+                system.failure = (system.instances[0].name, f"solve_ivp ({solution.message})", fmi2Error, time)
             break
         time = min(t_events[0] for t_events in solution.t_events if len(t_events))
         system.x[:] = next(y[0] for t_events, y in zip(solution.t_events, solution.y_events)

@@ -299,3 +299,33 @@ def test_event_update_switches_the_mrp_state_and_says_so():
         assert fmu.event_indicators()[1][0] == pytest.approx(1.0 - 0.64)
         fmu.free()
     isolated(case)
+
+
+def test_controller_outputs_are_algebraic_in_inputs_and_time():
+    """The controller in model exchange has no states: at any (t, inputs) its outputs are
+    those the co-simulation controller gives at a communication point t with the same
+    inputs, the program Phi_S(t) included; they follow fmi2SetTime forwards and back."""
+    def case():
+        parameters = {"law": 2, "program": True, "feedforward": True, "Phi_amplitude[2]": 0.4,
+                      "Phi_period[2]": 200.0, "Phi_amplitude[3]": 0.25, "Phi_period[3]": 100.0}
+        outputs = ["M_c[1]", "M_c[2]", "M_c[3]", "omega_c[1]", "Phi_s[2]", "Phi_s[3]", "V_c"]
+        inputs = ["Lambda[1]", "Lambda[2]", "Lambda[3]", "Lambda[4]", "omega[1]", "omega[2]", "omega[3]"]
+        me = _continuous("AttitudeController", parameters)
+        assert me.description.n_states == 0 and me.states(0)[0] == fmi2OK
+        cs = Instance("AttitudeController")
+        assert cs.initialize(parameters) == fmi2OK
+        time = 0.0
+        for step, measured in ((3.7, [0.9, 0.1, -0.3, 0.3]), (21.0, [0.6, 0.0, 0.8, 0.0]), (0.4, [1.0, 0.0, 0.0, 0.0])):
+            unit = list(np.array(measured) / np.linalg.norm(measured))
+            values = unit + [0.01, -0.02, 0.005]
+            assert cs.step(time, step) == fmi2OK
+            time += step
+            assert cs.set_reals(inputs, values) == fmi2OK
+            assert me.set_time(time) == fmi2OK and me.set_reals(inputs, values) == fmi2OK
+            assert me.get(outputs) == cs.get(outputs)
+        program = me.get(["Phi_s[2]"])[0]
+        assert program == pytest.approx(0.4 * math.sin(2 * math.pi * time / 200.0), abs=1e-15)
+        assert me.set_time(0.0) == fmi2OK and me.get(["Phi_s[2]"])[0] == 0.0  # back in time: the program at 0
+        me.free()
+        cs.free()
+    isolated(case)

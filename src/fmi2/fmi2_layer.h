@@ -34,6 +34,9 @@ extern const fmu_call_rule FMI2_RULES[FMI2_FUNCTION_COUNT];
 #define NAME_OF(FUNCTION) (FMI2_RULES[FUNCTION].name)
 
 /* fmi2Status has the values of fmu_status from fmi2OK to fmi2Error. */
+_Static_assert((int)fmi2OK == (int)FMU_OK && (int)fmi2Warning == (int)FMU_WARNING &&
+               (int)fmi2Discard == (int)FMU_DISCARD && (int)fmi2Error == (int)FMU_ERROR,
+               "fmi2Status and fmu_status agree");
 static inline fmi2Status fmi2_status(fmu_status status)
 {
     return (fmi2Status)status;
