@@ -19,7 +19,7 @@ import pytest
 
 from fmu_fixtures import (FUNCTIONS, MODEL_EXCHANGE_FUNCTIONS, MODELS, EventInfo, fmi2Error, fmi2ModelExchange,
                           fmi2OK, Instance, library, run_isolated)
-from test_fmi_state_machine import _call, _null_call, _probe, check_cell
+from test_fmi_state_machine import VARIANT_ALLOWED, _call, _null_call, _probe, check_cell
 
 START, INSTANTIATED, INITIALIZATION, EVENT, CONTINUOUS, TERMINATED, ERROR = (
     "startAndEnd", "instantiated", "initializationMode", "eventMode", "continuousTimeMode", "terminated", "error")
@@ -66,14 +66,9 @@ ALLOWED = {
 }
 assert set(ALLOWED) == set(FUNCTIONS) | set(MODEL_EXCHANGE_FUNCTIONS) and len(ALLOWED) == 44
 
-# Integer and Boolean variables are fixed parameters, (4) excludes them in eventMode, (5)
-# every parameter in continuousTimeMode; an output is settable nowhere.
-VARIANT_ALLOWED = {
-    "fmi2SetReal(parameter)": {INSTANTIATED, INITIALIZATION},
-    "fmi2SetInteger(parameter)": {INSTANTIATED, INITIALIZATION},
-    "fmi2SetBoolean(parameter)": {INSTANTIATED, INITIALIZATION},
-    "fmi2SetReal(output)": set(),
-}
+# Parameters are settable where co-simulation allows them too (VARIANT_ALLOWED), outputs
+# nowhere; integer and Boolean variables are fixed parameters, which (4) excludes in
+# eventMode, and (5) excludes every parameter in continuousTimeMode.
 VARIANT_REFUSED_BY_VARIABLE = {
     "fmi2SetReal(parameter)": {EVENT, CONTINUOUS},
     "fmi2SetInteger(parameter)": {EVENT},
