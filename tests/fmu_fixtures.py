@@ -39,7 +39,7 @@ STATUS_NAMES = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal"
 fmi2ModelExchange, fmi2CoSimulation = 0, 1
 fmi2DoStepStatus, fmi2PendingStatus, fmi2LastSuccessfulTime, fmi2Terminated = range(4)
 
-# The FMU state blob of src/fmi2/fmu_state.c, format 1 (header then the model data):
+# The FMU state blob of src/fmu/state_blob.c, format 1 (header then the model data):
 # magic[8], uint32 version, uint32 data_size, char guid[64], double time,
 # double stop_time, int32 state, int32 stop_time_defined, uint64 checksum.
 BLOB_HEADER = struct.Struct("<8sII64sddiiQ")

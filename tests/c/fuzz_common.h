@@ -38,7 +38,7 @@ void fuzz_fail(const char *format, ...) __attribute__((format(printf, 1, 2), nor
  * the status is not fmi2OK, the call logged a message at least as severe. */
 void fuzz_check(const char *call, fmi2Status status, const log_sink *sink);
 
-/* Layout of the serialized state written by src/fmi2/fmu_state.c (format 1):
+/* Layout of the serialized state written by src/fmu/state_blob.c (format 1):
  * what the targets need to repair a blob so that the fuzzer gets past the
  * integrity checks and into the contents. */
 enum {
