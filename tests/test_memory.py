@@ -12,6 +12,10 @@ paths (bad arguments, bad blobs, double frees, NULL loggers, ...):
   build-asan/ or $ATTITUDE_ASAN_BUILD): no report, LeakSanitizer included;
 * the libFuzzer targets (clang) replay their seed corpus once.
 
+tests/c/fmu_me_cycles.c runs the same cycles for model exchange (an explicit Euler
+importer: states, derivatives, event indicators, event mode, FMU state) and the error
+paths of the model-exchange functions, under both tools.
+
 Counts (cycles x steps) are reduced for CI and can be raised through the
 environment: ROBUSTNESS_VALGRIND_CYCLES / _STEPS (default 50 x 200),
 ROBUSTNESS_ASAN_CYCLES / _STEPS (default 200 x 1000). The full 1000 x 1000
@@ -30,7 +34,8 @@ from pathlib import Path
 
 import pytest
 
-from fmu_fixtures import (ALL_FMUS, REPOSITORY, build_harnesses, harness_path, staged_fmu_folders, unpacked)
+from fmu_fixtures import (ALL_FMUS, MODELS, REPOSITORY, build_harnesses, harness_path, staged_fmu_folders,
+                          unpacked)
 
 VALGRIND = shutil.which("valgrind")
 CLANG = shutil.which("clang")
@@ -83,17 +88,33 @@ def _valgrind_summary(log):
     return text, errors, definitely, indirectly
 
 
+# the cycle harnesses, what each reports after "N cycles x M steps" of a model, and the
+# FMUs (of ALL_FMUS) it runs: co-simulation all of them, model exchange the two models
+CYCLE_HARNESSES = {"fmu_cycles": ("every function in every state + error paths", ALL_FMUS),
+                   "fmu_me_cycles": ("error paths", MODELS)}
+
+
+def _check_cycle_report(harness, stdout, cycles, steps, models):
+    """One "OK" line per FMU the harness ran (the loop's two flavours print the same name)."""
+    report, _ = CYCLE_HARNESSES[harness]
+    identifiers = [model.partition("/")[0] for model in models]
+    for identifier in set(identifiers):
+        line = f"{harness}: {identifier}: {cycles} cycles x {steps} steps + {report}: OK"
+        assert stdout.count(line) == identifiers.count(identifier), stdout
+    assert f"{harness}: 0 failure(s)" in stdout
+
+
 @pytest.mark.skipif(not VALGRIND, reason="valgrind is not installed (Debian: apt-get install valgrind)")
-def test_cycles_under_valgrind_memcheck(plain_build, fmu_folders, tmp_path):
+@pytest.mark.parametrize("harness", CYCLE_HARNESSES)
+def test_cycles_under_valgrind_memcheck(plain_build, fmu_folders, tmp_path, harness):
     cycles, steps = _count("ROBUSTNESS_VALGRIND_CYCLES", 50), _count("ROBUSTNESS_VALGRIND_STEPS", 200)
     log = tmp_path / "memcheck.log"
-    run = _valgrind([str(harness_path(plain_build, "fmu_cycles")), "--cycles", cycles, "--steps", steps,
-                     *fmu_folders], log)
+    models = CYCLE_HARNESSES[harness][1]
+    run = _valgrind([str(harness_path(plain_build, harness)), "--cycles", cycles, "--steps", steps,
+                     *fmu_folders[:len(models)]], log)
     text, errors, definitely, indirectly = _valgrind_summary(log)
     assert run.returncode == 0, f"{run.stdout}\n{run.stderr}\n{text[-4000:]}"
-    assert run.stdout.count(f"{cycles} cycles x {steps} steps + every function in every state + error paths: OK") \
-        == len(ALL_FMUS)
-    assert "fmu_cycles: 0 failure(s)" in run.stdout
+    _check_cycle_report(harness, run.stdout, cycles, steps, models)
     assert errors and errors.group(1) == "0", text[-4000:]
     # no leak at all ("All heap blocks were freed"), or none definitely / indirectly lost
     assert "All heap blocks were freed" in text or (
@@ -126,19 +147,18 @@ ASAN_ENVIRONMENT = {
 }
 
 
-def test_cycles_under_address_and_undefined_behaviour_sanitizers(asan_build):
+@pytest.mark.parametrize("harness", CYCLE_HARNESSES)
+def test_cycles_under_address_and_undefined_behaviour_sanitizers(asan_build, harness):
     cycles, steps = _count("ROBUSTNESS_ASAN_CYCLES", 200), _count("ROBUSTNESS_ASAN_STEPS", 1000)
-    run = subprocess.run([str(harness_path(asan_build, "fmu_cycles")), "--cycles", cycles, "--steps", steps,
-                          *staged_fmu_folders(asan_build)],
+    models = CYCLE_HARNESSES[harness][1]
+    run = subprocess.run([str(harness_path(asan_build, harness)), "--cycles", cycles, "--steps", steps,
+                          *staged_fmu_folders(asan_build)[:len(models)]],
                          capture_output=True, text=True, timeout=900, env={**os.environ, **ASAN_ENVIRONMENT})
     report = run.stdout + run.stderr
     assert run.returncode == 0, report[-6000:]
     assert "ERROR: AddressSanitizer" not in report and "ERROR: LeakSanitizer" not in report
     assert "runtime error" not in report  # UBSan
-    identifiers = [model.partition("/")[0] for model in ALL_FMUS]  # the loop's two flavours print the same
-    for identifier in set(identifiers):
-        assert run.stdout.count(f"fmu_cycles: {identifier}: {cycles} cycles x {steps} steps + every function in "
-                                f"every state + error paths: OK") == identifiers.count(identifier), run.stdout
+    _check_cycle_report(harness, run.stdout, cycles, steps, models)
 
 
 def test_threads_under_address_and_undefined_behaviour_sanitizers(asan_build):

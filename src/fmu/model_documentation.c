@@ -72,14 +72,16 @@ static const char *type_name(const fmu_variable *v)
 static void write_variables(FILE *out, const fmu_model_info *info, fmu_causality causality, const char *title)
 {
     static const char *const columns[][2] = {
-        [FMU_PARAMETER] = {"default", "parameter"}, [FMU_INPUT] = {"start", "input"}, [FMU_OUTPUT] = {"", "output"}};
+        [FMU_PARAMETER] = {"default", "parameter"}, [FMU_INPUT] = {"start", "input"}, [FMU_OUTPUT] = {"", "output"},
+        [FMU_LOCAL] = {"", "local"}};
     size_t count = 0;
     for (size_t i = 0; i < info->n_variables; i++) count += info->variables[i].causality == causality;
     if (count == 0) return;
     fprintf(out, "<h2 id=\"%ss\">", columns[causality][1]);
     write_escaped(out, title);
     fprintf(out, " (%zu)</h2>\n<table>\n<tr><th>name</th><th>type</th><th>unit</th>", count);
-    if (causality != FMU_OUTPUT) fprintf(out, "<th>%s</th>", columns[causality][0]);
+    const bool has_start = causality == FMU_PARAMETER || causality == FMU_INPUT;
+    if (has_start) fprintf(out, "<th>%s</th>", columns[causality][0]);
     fputs("<th>description</th><th>value reference</th></tr>\n", out);
     for (size_t i = 0; i < info->n_variables; i++) {
         const fmu_variable *v = &info->variables[i];
@@ -89,7 +91,7 @@ static void write_variables(FILE *out, const fmu_model_info *info, fmu_causality
         fputs("</code></td>", out);
         element(out, "td", type_name(v));
         element(out, "td", v->type == FMU_REAL ? v->unit : "");
-        if (causality != FMU_OUTPUT) {
+        if (has_start) {
             fputs("<td>", out);
             write_start(out, v);
             fputs("</td>", out);
@@ -154,7 +156,7 @@ static bool write_page(FILE *out, const fmu_model_info *info, const char *platfo
     element(out, "h1", info->model_identifier);
     fputs("\n<p>", out);
     write_escaped(out, info->description);
-    fputs(".</p>\n<p>FMI 2.0 co-simulation FMU; binaries: ", out);
+    fputs(".</p>\n<p>FMI 2.0 FMU (co-simulation and model exchange); binaries: ", out);
     write_escaped(out, platforms);
     fputs(" (other platforms: compile <code>sources/</code>, see the project). GUID <code>", out);
     write_escaped(out, info->guid);
@@ -174,6 +176,7 @@ static bool write_page(FILE *out, const fmu_model_info *info, const char *platfo
     write_variables(out, info, FMU_PARAMETER, "Parameters");
     write_variables(out, info, FMU_INPUT, "Inputs");
     write_variables(out, info, FMU_OUTPUT, "Outputs");
+    write_variables(out, info, FMU_LOCAL, "Continuous states and their derivatives (model exchange)");
     write_enumerations(out, info);
     fputs("</body>\n</html>\n", out);
     return true;
