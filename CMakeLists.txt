@@ -7,8 +7,9 @@ set(FMU_OUTPUT_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fmus" CACHE PATH "where the buil
 option(ATTITUDE_SANITIZE "build with -fsanitize=address,undefined" OFF)
 option(ATTITUDE_TESTS "build the C test harnesses (tests/c)" OFF)
 
+# Python finds the headers in fmpy and packs the scenarios' .ssp archives (standard library only).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
 if(NOT FMI2_HEADERS_DIR)
-    find_package(Python3 COMPONENTS Interpreter REQUIRED)
     execute_process(
         COMMAND "${Python3_EXECUTABLE}" -c
                 "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))"
@@ -153,6 +154,32 @@ add_fmu(AttitudeController TABLE ${SRC}/controller_fmu/controller_variables.c
 # the closed loop of both as one FMU
 add_fmu(AttitudeLoop TABLE ${SRC}/loop_fmu/loop_variables.c
         SOURCES ${PLANT_SOURCES} ${CONTROLLER_SOURCES} ${SRC}/loop_fmu/loop.c)
+
+# the .ssp archive of every shipped scenario: its folder (the source) with the FMUs'
+# integer-enumerations flavour, which every engine can set (orchestration/ssp_archive.py)
+set(SCENARIOS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/orchestration/scenarios)
+set(SSP_PACKER ${CMAKE_CURRENT_SOURCE_DIR}/orchestration/ssp_archive.py)
+file(GLOB scenario_ssds CONFIGURE_DEPENDS ${SCENARIOS_DIR}/*/SystemStructure.ssd)
+set(scenario_archives "")
+foreach(ssd ${scenario_ssds})
+    get_filename_component(folder ${ssd} DIRECTORY)
+    get_filename_component(scenario ${folder} NAME)
+    file(GLOB scenario_resources CONFIGURE_DEPENDS ${folder}/resources/*)
+    set(archive ${FMU_OUTPUT_DIR}/ssp/${scenario}.ssp)
+    add_custom_command(
+        OUTPUT ${archive}
+        COMMAND ${Python3_EXECUTABLE} ${SSP_PACKER} --fmus ${FMU_OUTPUT_DIR}/integer-enumerations
+                --out ${FMU_OUTPUT_DIR}/ssp ${folder}
+        DEPENDS ${ssd} ${scenario_resources} ${SSP_PACKER}
+                ${FMU_OUTPUT_DIR}/integer-enumerations/SpacecraftPlant.fmu
+                ${FMU_OUTPUT_DIR}/integer-enumerations/AttitudeController.fmu
+        COMMENT "Packing ${archive}"
+        VERBATIM)
+    list(APPEND scenario_archives ${archive})
+endforeach()
+add_custom_target(scenario_archives ALL DEPENDS ${scenario_archives})
+add_dependencies(scenario_archives SpacecraftPlant_fmu AttitudeController_fmu)
+install(FILES ${scenario_archives} DESTINATION orchestration/_fmus/ssp)
 
 if(ATTITUDE_TESTS)
     add_subdirectory(tests/c)

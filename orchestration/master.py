@@ -268,7 +268,9 @@ class Master:
             values[c.name] = {}
             for name, parameter in c.parameters.items():
                 variable = model.variables.get(name)
-                if variable is not None and parameter.type != variable.type:
+                # an enumeration item may be given as its value (the shipped scenarios do)
+                if variable is not None and parameter.type != variable.type and (
+                        (parameter.type, variable.type) != ("Integer", "Enumeration")):
                     raise ParameterError(f"{c.name}.{name}: the .ssv gives a {parameter.type}, "
                                          f"the FMU's variable is a {variable.type}.")
                 values[c.name][name] = convert(model, c.name, name, parameter.value)

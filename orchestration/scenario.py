@@ -1,7 +1,9 @@
-"""A scenario: an unpacked SSP (System Structure and Parameterization 1.0) folder.
+"""A scenario: an SSP (System Structure and Parameterization 1.0) folder or .ssp archive.
 
-A scenario folder holds `SystemStructure.ssd` and the parameter sets (`.ssv`) its
-ParameterBindings name. The structure (components, connectors, connections, parameter
+A scenario folder holds `SystemStructure.ssd` and, in resources/, the parameter sets
+(`.ssv`) its ParameterBindings name; an .ssp archive holds the same and the FMUs
+(orchestration/ssp_archive.py packs one, scenarios/make_scenarios.py says how the shipped
+files are written so that other tools read them). The structure (components, connectors, connections, parameter
 values) is read with FMPy's SSD reader, which validates the files against the SSP 1.0
 schemas; what it does not read (the description, DefaultExperiment and the master's
 options) is read here with lxml.
@@ -22,6 +24,10 @@ recordInterval records every n-th communication point.
 """
 
 import io
+import re
+import shutil
+import tempfile
+import weakref
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,9 +35,14 @@ from pathlib import Path
 from fmpy.ssp.ssd import find_components, ns, read_ssd
 from lxml import etree
 
+from .ssp_archive import RESOURCES, SSD_FILE  # noqa: F401 (RESOURCES: the .ssv and FMU folder)
+
 SCENARIOS_DIR = Path(__file__).resolve().parent / "scenarios"
 
-SSD_FILE = "SystemStructure.ssd"
+
+PARAMETER_SET = "scenario"
+"""The name of the parameter set every shipped .ssv file belongs to (Ecos applies the
+parameters of one set, named: `ecos simulate --parameterSet scenario`)."""
 
 MASTER_ANNOTATION = "org.attitude-fmu.master"
 MASTER_NAMESPACE = "urn:attitude-fmu:master"
@@ -96,20 +107,53 @@ def scenario_names():
     return sorted(p.parent.name for p in SCENARIOS_DIR.glob(f"*/{SSD_FILE}"))
 
 
-def load_scenario(name_or_folder):
-    """Read a shipped scenario by name, or any unpacked SSP folder by path."""
-    folder = Path(name_or_folder)
-    if not (folder / SSD_FILE).is_file():
-        if str(name_or_folder) not in scenario_names():
+def ssd_name(scenario_name):
+    """The SSD name of a shipped scenario: its name as an identifier ("problem1-euler" ->
+    "problem1_euler"), as tools make it a model name (OMSimulator)."""
+    return re.sub(r"\W", "_", scenario_name)
+
+
+def scenario_folder(name):
+    """The folder of the shipped scenario `name`; FileNotFoundError naming them otherwise."""
+    if name not in scenario_names():
+        raise FileNotFoundError(f"No shipped scenario {name!r} "
+                                f"(shipped: {', '.join(scenario_names())}).")
+    return SCENARIOS_DIR / name
+
+
+def load_scenario(name_or_path):
+    """Read a shipped scenario by name, an SSP folder or an .ssp archive by path."""
+    path = Path(name_or_path)
+    if path.is_file() and path.suffix == ".ssp":
+        return read_archive(path)
+    if not (path / SSD_FILE).is_file():
+        if str(name_or_path) not in scenario_names():
             raise FileNotFoundError(
-                f"No scenario {str(name_or_folder)!r}: neither a shipped scenario "
-                f"({', '.join(scenario_names())}) nor a folder holding {SSD_FILE}.")
-        folder = SCENARIOS_DIR / str(name_or_folder)
-    return read_scenario(folder)
+                f"No scenario {str(name_or_path)!r}: neither a shipped scenario "
+                f"({', '.join(scenario_names())}), a folder holding {SSD_FILE} nor an .ssp "
+                "archive.")
+        path = SCENARIOS_DIR / str(name_or_path)
+    return read_scenario(path)
 
 
-def read_scenario(folder):
-    """Read the scenario in `folder` (SystemStructure.ssd and its .ssv files)."""
+def read_archive(path):
+    """Read the .ssp archive `path`, extracted into a temporary folder that lives as long
+    as the Scenario (its FMUs are found there)."""
+    folder = Path(tempfile.mkdtemp(prefix=f"{Path(path).stem}-"))
+    try:
+        with zipfile.ZipFile(path) as archive:
+            archive.extractall(folder)
+        scenario = read_scenario(folder, name=Path(path).stem)
+    except BaseException:
+        shutil.rmtree(folder, ignore_errors=True)
+        raise
+    weakref.finalize(scenario, shutil.rmtree, folder, True)
+    return scenario
+
+
+def read_scenario(folder, name=None):
+    """Read the scenario in `folder` (SystemStructure.ssd and its .ssv files); its name is
+    `name`, by default the folder's."""
     folder = Path(folder)
     ssd = read_ssd(_zip_xml_files(folder))
     root = etree.parse(str(folder / SSD_FILE)).getroot()
@@ -144,7 +188,7 @@ def read_scenario(folder):
                          f"{', '.join(ORDERINGS)}.")
 
     return Scenario(
-        name=folder.name,
+        name=name or folder.name,
         description=root.get("description", ""),
         folder=folder,
         components=components,

@@ -43,8 +43,12 @@ def test_committed_files_match_their_generator(tmp_path):
     make_scenarios.main(tmp_path)
     folder = make_scenarios.HERE
     for name in CATALOG:
-        for path in sorted((tmp_path / name).iterdir()):
-            committed = folder / name / path.name
+        written = sorted(path for path in (tmp_path / name).rglob("*") if path.is_file())
+        committed_files = sorted(path for path in (folder / name).rglob("*") if path.is_file())
+        assert ([p.relative_to(tmp_path / name) for p in written]
+                == [p.relative_to(folder / name) for p in committed_files])
+        for path in written:
+            committed = folder / name / path.relative_to(tmp_path / name)
             assert committed.read_text(encoding="utf-8") == path.read_text(encoding="utf-8"), (
                 f"{committed} differs from what make_scenarios.py writes: run it again")
 
@@ -95,7 +99,9 @@ def test_parameters_exist_with_their_types(name, fmus):
             variable = model.variables.get(variable_name)
             assert variable is not None, f"{name}: {component.name} has no {variable_name}"
             assert variable.causality == "parameter"
-            assert parameter.type == variable.type, f"{name}: {component.name}.{variable_name}"
+            # an enumeration item is written as its value (see make_scenarios.py)
+            expected = "Integer" if variable.type == "Enumeration" else variable.type
+            assert parameter.type == expected, f"{name}: {component.name}.{variable_name}"
             convert(model, component.name, variable_name, parameter.value)   # raises if invalid
         assert {"mu", "R"} <= set(component.parameters), f"{name}: {component.name}"
 

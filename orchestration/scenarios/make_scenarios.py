@@ -1,20 +1,40 @@
 """Write the scenario catalog: one unpacked SSP folder per scenario.
 
-    python orchestration/scenarios/make_scenarios.py
+    python orchestration/scenarios/make_scenarios.py      (needs the built FMUs)
 
-Each folder gets SystemStructure.ssd, plant.ssv, controller.ssv and README.md. The eight
-scenarios share the system structure and most parameters, so they are written from the
-catalog below instead of being kept as eight hand-edited copies; the generated files are
-committed and are the data the tools read. Values in the catalog are in human units
-(degrees); the .ssv files hold SI units (radians, rad/s, s, kg·m², m, m³/s²).
+Each folder gets SystemStructure.ssd, resources/plant.ssv, resources/controller.ssv and
+README.md: the layout of an .ssp archive without its FMUs (orchestration/ssp_archive.py
+adds them). The eight scenarios share the system structure and most parameters, so they
+are written from the catalog below instead of being kept as eight hand-edited copies; the
+generated files are committed and are the data the tools read. Values in the catalog are
+in human units (degrees); the .ssv files hold SI units (radians, rad/s, s, kg·m², m, m³/s²).
+
+The files are written so that other SSP tools load them as they are:
+- the SSD's name is the scenario's name as an identifier (problem1_euler): OMSimulator
+  makes it a model name;
+- an enumeration parameter is an ssv:Integer holding its item's value, the item named in
+  the parameter's description: libcosim aborts and Ecos refuses the file on an
+  ssv:Enumeration, and OMSimulator drops it; the archive carries the FMUs' flavour whose
+  Enumerations are declared Integer (libcosim and Ecos ignore Enumeration variables);
+- both parameter files are one parameter set, PARAMETER_SET (Ecos applies one set by name);
+- ssd:System carries OMSimulator's annotation (a co-simulation system, its fixed-step
+  master and step), DefaultExperiment libcosim's (its fixed-step algorithm and step)
+  and this project's master's (step, ordering, record interval).
 """
 
 import math
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from xml.sax.saxutils import escape, quoteattr
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1]))
+
+from fmpy import read_model_description  # noqa: E402
+
+from orchestration.fmus import fmu_path  # noqa: E402
+from orchestration.scenario import PARAMETER_SET, RESOURCES, ssd_name  # noqa: E402
 
 # the constants shared by the catalog
 ORBIT_RADIUS = 6.878137e6                       # m (500 km altitude)
@@ -242,8 +262,21 @@ CATALOG = {
 
 COMPONENTS = [("plant", "SpacecraftPlant"), ("controller", "AttitudeController")]
 
-NAMESPACES = ('xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
-              'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"')
+# every prefix is declared on the root: OMSimulator and Ecos match the prefixes literally,
+# and libcosim reads an attribute of an annotation's element as a child of it
+NAMESPACES = ('xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"\n'
+              '    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"\n'
+              '    xmlns:oms="https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"\n'
+              '    xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations"\n'
+              '    xmlns:master="urn:attitude-fmu:master"')
+
+
+def enumeration_items(model):
+    """{variable: {item name: value}} of the Enumeration variables of the built FMU `model`:
+    the values the variable table in src/ gives the items."""
+    description = read_model_description(str(fmu_path(model)))
+    return {v.name: {item.name: int(item.value) for item in v.declaredType.items}
+            for v in description.modelVariables if v.type == "Enumeration"}
 
 
 def scalars(name, width):
@@ -262,23 +295,27 @@ def expand(parameters):
     return pairs
 
 
-def ssv_entry(value):
-    """The SSV element of a value: Boolean, Enumeration (an item name) or Real."""
+def ssv_parameter(name, value, items):
+    """The ssv:Parameter of a value: Boolean, Real, or an enumeration item (a str) as the
+    Integer of its value in `items`, {variable: {item: value}}."""
     if isinstance(value, bool):
-        return f'<ssv:Boolean value="{"true" if value else "false"}"/>'
-    if isinstance(value, str):
-        return f"<ssv:Enumeration value={quoteattr(value)}/>"
-    return f'<ssv:Real value="{value!r}"/>'
+        entry = f'<ssv:Boolean value="{"true" if value else "false"}"/>'
+    elif isinstance(value, str):
+        return (f'<ssv:Parameter name="{name}" description={quoteattr("item " + value)}>'
+                f'<ssv:Integer value="{items[name][value]}"/></ssv:Parameter>')
+    else:
+        entry = f'<ssv:Real value="{value!r}"/>'
+    return f'<ssv:Parameter name="{name}">{entry}</ssv:Parameter>'
 
 
-def parameter_set(name, parameters):
-    """The text of an .ssv file."""
+def parameter_set(parameters, items):
+    """The text of an .ssv file; `items` as in ssv_parameter."""
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
              '<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"'
-             f' version="1.0" name="{name}">',
+             f' version="1.0" name="{PARAMETER_SET}">',
              "  <ssv:Parameters>"]
     for scalar, value in expand(parameters):
-        lines.append(f'    <ssv:Parameter name="{scalar}">{ssv_entry(value)}</ssv:Parameter>')
+        lines.append("    " + ssv_parameter(scalar, value, items))
     lines += ["  </ssv:Parameters>", "</ssv:ParameterSet>", ""]
     return "\n".join(lines)
 
@@ -296,9 +333,10 @@ def connectors(inputs, outputs):
 
 def system_structure(name, scenario):
     """The text of SystemStructure.ssd."""
+    step = scenario["step_size"]
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
              f"<ssd:SystemStructureDescription {NAMESPACES}",
-             f'    version="1.0" name="{name}"',
+             f'    version="1.0" name="{ssd_name(name)}"',
              f"    description={quoteattr(scenario['description'])}>",
              '  <ssd:System name="system">',
              "    <ssd:Elements>"]
@@ -312,7 +350,7 @@ def system_structure(name, scenario):
                   *connectors(inputs, outputs),
                   "        </ssd:Connectors>",
                   "        <ssd:ParameterBindings>",
-                  f'          <ssd:ParameterBinding source="{component}.ssv"/>',
+                  f'          <ssd:ParameterBinding source="{RESOURCES}/{component}.ssv"/>',
                   "        </ssd:ParameterBindings>",
                   "      </ssd:Component>"]
     lines += ["    </ssd:Elements>", "    <ssd:Connections>"]
@@ -323,12 +361,23 @@ def system_structure(name, scenario):
                 lines.append(f'      <ssd:Connection startElement="{start}" startConnector="{scalar}"'
                              f' endElement="{end}" endConnector="{scalar}"/>')
     lines += ["    </ssd:Connections>",
+              "    <ssd:Annotations>",
+              '      <ssc:Annotation type="org.openmodelica">',
+              "        <oms:Annotations>",
+              "          <oms:SimulationInformation>",
+              f'            <oms:FixedStepMaster description="oms-ma" stepSize="{step!r}"/>',
+              "          </oms:SimulationInformation>",
+              "        </oms:Annotations>",
+              "      </ssc:Annotation>",
+              "    </ssd:Annotations>",
               "  </ssd:System>",
               f'  <ssd:DefaultExperiment startTime="0" stopTime="{scenario["stop_time"]!r}">',
               "    <ssd:Annotations>",
+              '      <ssc:Annotation type="com.opensimulationplatform">',
+              f'        <osp:Algorithm><osp:FixedStepAlgorithm baseStepSize="{step!r}"/></osp:Algorithm>',
+              "      </ssc:Annotation>",
               '      <ssc:Annotation type="org.attitude-fmu.master">',
-              '        <master:Master xmlns:master="urn:attitude-fmu:master"'
-              f' stepSize="{scenario["step_size"]!r}" ordering="gauss-seidel"'
+              f'        <master:Master stepSize="{step!r}" ordering="gauss-seidel"'
               f' recordInterval="{scenario["record_interval"]}"/>',
               "      </ssc:Annotation>",
               "    </ssd:Annotations>",
@@ -367,21 +416,23 @@ def readme(name, scenario):
         "",
         table(scenario["controller"]),
         "",
-        "Parameters not listed keep the FMU's default. The .ssv files hold the same values in "
-        "SI units (angles in radians). Generated by `make_scenarios.py`.",
+        "Parameters not listed keep the FMU's default. The .ssv files (resources/) hold the "
+        "same values in SI units (angles in radians; an enumeration item as its value). "
+        "Generated by `make_scenarios.py`.",
         ""])
 
 
 def main(folder=HERE):
     """Write every scenario of the catalog into `folder` (default: beside this script)."""
+    items = {component: enumeration_items(model) for component, model in COMPONENTS}
     for name, scenario in CATALOG.items():
         target = Path(folder) / name
-        target.mkdir(parents=True, exist_ok=True)
+        (target / RESOURCES).mkdir(parents=True, exist_ok=True)
         (target / "SystemStructure.ssd").write_text(system_structure(name, scenario),
                                                     encoding="utf-8")
         for component, _ in COMPONENTS:
-            (target / f"{component}.ssv").write_text(
-                parameter_set(component, scenario[component]), encoding="utf-8")
+            (target / RESOURCES / f"{component}.ssv").write_text(
+                parameter_set(scenario[component], items[component]), encoding="utf-8")
         (target / "README.md").write_text(readme(name, scenario), encoding="utf-8")
 
 
