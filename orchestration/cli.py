@@ -1,4 +1,4 @@
-"""The command line: attitude-fmu (or python -m orchestration) list | run | compare."""
+"""The command line: attitude-fmu (or python -m orchestration) list | run | compare | export."""
 
 import argparse
 import sys
@@ -84,6 +84,20 @@ def _parser():
     compare.add_argument("--columns", nargs="+", metavar="NAME",
                          help="the signals to compare (default: every signal of the reference)")
     compare.set_defaults(command=_compare)
+
+    export = commands.add_parser(
+        "export", help="write what another co-simulation engine needs to run a scenario",
+        description="Write, for each SCENARIO, <OUT>/<scenario>.ssp (--format ssp: the SSP "
+                    "archive OMSimulator, libcosim, Ecos and fmpy load as it is) or "
+                    "<OUT>/<scenario>/mm.json with the FMUs beside it (--format maestro: an "
+                    "INTO-CPS Maestro multi-model). See docs/INTEROP.md.")
+    export.add_argument("scenarios", nargs="+", metavar="SCENARIO",
+                        help="a scenario name (see 'list') or a folder holding SystemStructure.ssd")
+    export.add_argument("--format", choices=("ssp", "maestro"), default="ssp",
+                        help="what to write (default: ssp)")
+    export.add_argument("--out", type=Path, default=Path("."), metavar="DIR",
+                        help="the folder to write into (default: the current folder)")
+    export.set_defaults(command=_export)
     add_batch_commands(commands)
     return parser
 
@@ -151,3 +165,10 @@ def _compare(arguments):
     print(f"{len(names) - len(deviations)} of {len(names)} signals within rtol = "
           f"{arguments.rtol:g}, atol = {arguments.atol:g}")
     return EXIT_FAILED if deviations else 0
+
+
+def _export(arguments):
+    from .export import export
+    for scenario in arguments.scenarios:
+        print(f"wrote {export(scenario, arguments.format, arguments.out)}")
+    return 0

@@ -247,6 +247,18 @@ class Master:
             raise SimulationStopped(*failure, result)
         return result
 
+    def read(self, component, names):
+        """{name: value} of the variables `names` of `component`'s instance, as the FMU
+        gives them now (after a run: at its end; FMI 2.0 allows fmi2Get* after
+        fmi2Terminate), to check what the FMU was given. ValueError before the first run."""
+        instance = self._instances.get(component)
+        if instance is None or instance.component.value is None:
+            raise ValueError(f"{component}: no instance to read from; run the master first.")
+        getters = {"Real": "getReal", "Integer": "getInteger", "Enumeration": "getInteger",
+                   "Boolean": "getBoolean"}
+        variables = [self.models[component].variables[name] for name in names]
+        return {v.name: instance.call(getters[v.type], [v.valueReference])[0] for v in variables}
+
     def parameter_values(self, overrides):
         """{component: [(variable, value), ...]}: the scenario's parameter values with
         `overrides` ({"component.variable": value}, SI units) applied, each checked against

@@ -1,0 +1,109 @@
+"""The .ssp archives of the shipped scenarios (`attitude-fmu export SCENARIO --format ssp`,
+and the build's fmus/ssp/): their layout, their names, and their SSD and SSV files against
+the SSP 1.0 schemas (tests/ssp-1.0: the XSDs of SSP 1.0.1, modelica/ssp-standard tag
+v1.0.1). Which engine reads them how: tests/interop/test_interop_ssp.py.
+"""
+
+import re
+import zipfile
+from pathlib import Path
+
+import pytest
+from lxml import etree
+
+from orchestration.cli import main
+from orchestration.fmus import fmu_path
+from orchestration.scenario import scenario_names
+
+SCHEMAS = Path(__file__).resolve().parent / "ssp-1.0"
+SSD = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
+IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+BUILT = Path(__file__).resolve().parents[1] / "fmus" / "ssp"
+
+
+@pytest.fixture(scope="module")
+def archives(tmp_path_factory):
+    """{scenario: the .ssp that `attitude-fmu export` writes}."""
+    out = tmp_path_factory.mktemp("ssp")
+    assert main(["export", *scenario_names(), "--out", str(out)]) == 0
+    return {name: out / f"{name}.ssp" for name in scenario_names()}
+
+
+@pytest.fixture(scope="module")
+def schemas():
+    return {suffix: etree.XMLSchema(etree.parse(str(SCHEMAS / xsd)))
+            for suffix, xsd in ((".ssd", "SystemStructureDescription.xsd"),
+                                (".ssv", "SystemStructureParameterValues.xsd"))}
+
+
+@pytest.mark.parametrize("name", scenario_names())
+def test_archive_layout(archives, name):
+    with zipfile.ZipFile(archives[name]) as archive:
+        entries = sorted(archive.namelist())
+        assert entries == sorted(["SystemStructure.ssd", "resources/plant.ssv",
+                                  "resources/controller.ssv", "resources/SpacecraftPlant.fmu",
+                                  "resources/AttitudeController.fmu"])
+        # the FMUs are the integer-enumerations flavour, byte for byte
+        for model in ("SpacecraftPlant", "AttitudeController"):
+            assert (archive.read(f"resources/{model}.fmu")
+                    == fmu_path(model, integer_enumerations=True).read_bytes())
+
+
+@pytest.mark.parametrize("name", scenario_names())
+def test_files_validate_against_the_ssp_schemas(archives, schemas, name):
+    with zipfile.ZipFile(archives[name]) as archive:
+        checked = 0
+        for entry in archive.namelist():
+            schema = schemas.get(Path(entry).suffix)
+            if schema is None:
+                continue
+            document = etree.fromstring(archive.read(entry))
+            assert schema.validate(document), f"{name}/{entry}: {schema.error_log}"
+            checked += 1
+    assert checked == 3
+
+
+@pytest.mark.parametrize("name", scenario_names())
+def test_names_are_identifiers(archives, name):
+    with zipfile.ZipFile(archives[name]) as archive:
+        root = etree.fromstring(archive.read("SystemStructure.ssd"))
+    names = [root.get("name"), root.find(f"{SSD}System").get("name")]
+    names += [c.get("name") for c in root.iter(f"{SSD}Component")]
+    assert names[0] == name.replace("-", "_")
+    for text in names:
+        assert IDENTIFIER.fullmatch(text), f"{name}: {text!r} is not an identifier"
+
+
+def test_no_enumeration_values(archives):
+    """ssv:Enumeration makes libcosim abort, Ecos refuse the file and OMSimulator drop the
+    parameter: the items are written as ssv:Integer."""
+    for name, path in archives.items():
+        with zipfile.ZipFile(path) as archive:
+            for entry in ("resources/plant.ssv", "resources/controller.ssv"):
+                assert b"ssv:Enumeration" not in archive.read(entry), f"{name}/{entry}"
+
+
+def test_the_build_writes_the_same_archives(archives):
+    if not BUILT.is_dir():
+        pytest.skip(f"{BUILT} not built (cmake --build build)")
+    for name, path in archives.items():
+        assert (BUILT / f"{name}.ssp").read_bytes() == path.read_bytes(), (
+            f"{BUILT / name}.ssp differs from `attitude-fmu export {name}`: rebuild")
+
+
+def test_maestro_multi_model(tmp_path):
+    import json
+    assert main(["export", "problem1-euler", "--format", "maestro", "--out", str(tmp_path)]) == 0
+    folder = tmp_path / "problem1-euler"
+    multi_model = json.loads((folder / "mm.json").read_text())
+    assert multi_model["fmus"] == {"{SpacecraftPlant}": str((folder / "SpacecraftPlant.fmu").resolve()),
+                                   "{AttitudeController}": str((folder / "AttitudeController.fmu").resolve())}
+    assert multi_model["connections"]["{AttitudeController}.controller.M_c[1]"] == [
+        "{SpacecraftPlant}.plant.M_c[1]"]
+    assert len(multi_model["connections"]) == 19
+    parameters = multi_model["parameters"]
+    assert parameters["{SpacecraftPlant}.plant.parameterization"] == 1
+    assert parameters["{SpacecraftPlant}.plant.gravityGradient"] is True
+    assert parameters["{AttitudeController}.controller.tau"] == 20.0
+    assert multi_model["algorithm"] == {"type": "fixed-step", "size": 0.1}
+    assert multi_model["endTime"] == pytest.approx(2000.05)
