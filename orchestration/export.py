@@ -4,7 +4,7 @@
   OMSimulator, libcosim, Ecos, fmpy's SSP reader and this project's master load as it is.
 - "maestro": <OUT>/<scenario>/ holding the FMUs and mm.json, an INTO-CPS Maestro
   multi-model with the FMUs' absolute paths, the connections, every parameter of the
-  scenario, every output logged, the fixed step and the stop time.
+  scenario, every output of the FMUs logged, the fixed step and the stop time.
 
 Both carry the FMUs' integer-enumerations flavour (orchestration.fmus): libcosim and Ecos
 ignore Enumeration variables and Maestro 3.1.1 aborts on them; the binary is the same.
@@ -13,6 +13,8 @@ ignore Enumeration variables and Maestro 3.1.1 aborts on them; the binary is the
 import json
 import shutil
 from pathlib import Path
+
+from fmpy import read_model_description
 
 from .fmus import MODELS, fmu_path
 from .scenario import SSD_FILE, load_scenario, scenario_folder, scenario_names
@@ -62,7 +64,7 @@ def write_multi_model(folder, target):
         raise ValueError(f"{folder}: the scenario gives no step size or stop time.")
     target = Path(target)
     target.mkdir(parents=True, exist_ok=True)
-    fmus, keys = {}, {}
+    fmus, keys, outputs = {}, {}, {}
     for component in scenario.components:
         model = Path(component.source).stem
         if model not in MODELS:
@@ -72,6 +74,8 @@ def write_multi_model(folder, target):
         shutil.copyfile(fmu_path(model, integer_enumerations=True), copy)
         keys[component.name] = "{" + model + "}"
         fmus[keys[component.name]] = str(copy.resolve())
+        outputs[component.name] = [v.name for v in read_model_description(str(copy)).modelVariables
+                                   if v.causality == "output"]
 
     def qualified(component, variable):
         return f"{keys[component]}.{component}.{variable}"
@@ -86,9 +90,7 @@ def write_multi_model(folder, target):
         "parameters": {qualified(component.name, name): _json_value(parameter)
                        for component in scenario.components
                        for name, parameter in component.parameters.items()},
-        "logVariables": {f"{keys[component.name]}.{component.name}":
-                         [name for name, kind in component.connectors.items() if kind == "output"]
-                         for component in scenario.components},
+        "logVariables": {f"{keys[name]}.{name}": names for name, names in outputs.items()},
         "algorithm": {"type": "fixed-step", "size": scenario.step_size},
         "startTime": scenario.start_time,
         "endTime": scenario.stop_time + scenario.step_size / 2,

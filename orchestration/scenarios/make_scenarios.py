@@ -422,18 +422,23 @@ def readme(name, scenario):
         ""])
 
 
+def write_scenario(target, name, scenario, items):
+    """Write the scenario `name`, a dict of the form of CATALOG's entries, into the folder
+    `target`; items: {component: enumeration_items(its model)}."""
+    target = Path(target)
+    (target / RESOURCES).mkdir(parents=True, exist_ok=True)
+    (target / "SystemStructure.ssd").write_text(system_structure(name, scenario), encoding="utf-8")
+    for component, _ in COMPONENTS:
+        (target / RESOURCES / f"{component}.ssv").write_text(
+            parameter_set(scenario[component], items[component]), encoding="utf-8")
+    (target / "README.md").write_text(readme(name, scenario), encoding="utf-8")
+
+
 def main(folder=HERE):
     """Write every scenario of the catalog into `folder` (default: beside this script)."""
     items = {component: enumeration_items(model) for component, model in COMPONENTS}
     for name, scenario in CATALOG.items():
-        target = Path(folder) / name
-        (target / RESOURCES).mkdir(parents=True, exist_ok=True)
-        (target / "SystemStructure.ssd").write_text(system_structure(name, scenario),
-                                                    encoding="utf-8")
-        for component, _ in COMPONENTS:
-            (target / RESOURCES / f"{component}.ssv").write_text(
-                parameter_set(scenario[component], items[component]), encoding="utf-8")
-        (target / "README.md").write_text(readme(name, scenario), encoding="utf-8")
+        write_scenario(Path(folder) / name, name, scenario, items)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,10 @@ the same FMUs. This module holds what they share:
 * ``enumerations_as_integers``: a copy of an FMU whose modelDescription.xml declares its
   Enumeration variables as Integer (libcosim, Ecos and Maestro 3.1.1 cannot set
   Enumeration variables; see docs/INTEROP.md). The binary is unchanged: FMI 2.0
-  reads and writes Enumerations with fmi2Get/SetInteger.
+  reads and writes Enumerations with fmi2Get/SetInteger;
+* ``closed_loop_export``: the closed loop as a scenario folder and what
+  ``attitude-fmu export`` makes of it for an engine (the .ssp, Maestro's multi-model);
+* ``isolated``: a call in a process of its own, for an engine that may abort its process.
 
 A trajectory is a dict ``{"time": array, "<variable>": array, ...}`` with one row per
 communication point t_k = k*H, k = 0..N (an engine that cannot observe t_0 returns
@@ -132,7 +135,8 @@ def enumerations_as_integers(path: Path, dest_dir: Path) -> Path:
     set), Ecos 0.7.2 ignores them too (a warning, and the value is not applied), and
     Maestro 3.1.1's initializer aborts on them ("Enumeration not supported"). FMI 2.0
     passes Enumerations through fmi2SetInteger/fmi2GetInteger, so the flavour behaves
-    exactly as the original; only its modelDescription.xml differs (GUID unchanged).
+    exactly as the original; only its modelDescription.xml differs (GUID unchanged). The
+    .ssp archives and Maestro multi-models of `attitude-fmu export` carry the same flavour.
     """
     dest_dir.mkdir(parents=True, exist_ok=True)
     out = dest_dir / path.name
@@ -416,91 +420,68 @@ def save_trajectory(traj: dict, name: str):
     return path
 
 
-def write_ssp(directory: Path, components: dict, connections: list, name: str = "closed_loop",
-              parameter_set: str = "initial") -> Path:
-    """An SSP 1.0 system as a folder `directory` (SystemStructure.ssd + resources/*.fmu).
+ENUMERATION_ITEMS = {"parameterization": {v: k for k, v in ENUM.items()},
+                     "law": {v: k for k, v in ENUM.items()},
+                     "referenceFrame": {v: k for k, v in FRAME.items()}}
 
-    components: {instance: (fmu_path, {variable: value})}; the values are bound inline in
-        each component's ParameterBindings as one ParameterSet named `parameter_set`, typed
-        as the FMU declares them (an Enumeration as ssv:Enumeration with the item's name; the
-        Integer copies of enumerations_as_integers as ssv:Integer) (Ecos
-        applies a set by name: EcosSimulation.init(parameter_set=...); libcosim applies
-        every inline binding).
-    connections: [(start_instance, start_variable, end_instance, end_variable)], Real.
-    """
-    from xml.sax.saxutils import quoteattr
-    directory.mkdir(parents=True, exist_ok=True)
-    (directory / "resources").mkdir(exist_ok=True)
-    kinds = {"input": "input", "output": "output", "parameter": "parameter"}
-    ssv_type = {"Real": "Real", "Integer": "Integer", "Enumeration": "Enumeration",
-                "Boolean": "Boolean", "String": "String"}
-    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
-             f'<ssd:SystemStructureDescription version="1.0" name={quoteattr(name)}',
-             '  xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"',
-             '  xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"',
-             '  xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues">',
-             '  <ssd:System name="root">', '    <ssd:Elements>']
-    used = {}
-    for inst, _ in components.items():
-        used[inst] = set()
-    for a, av, b, bv in connections:
-        used[a].add(av)
-        used[b].add(bv)
-    for inst, (path, values) in components.items():
-        shutil.copyfile(path, directory / "resources" / path.name)
-        known = variables(path)
-        check_names(path, values)
-        lines.append(f'      <ssd:Component name={quoteattr(inst)} '
-                     f'type="application/x-fmu-sharedlibrary" source="resources/{path.name}">')
-        lines.append('        <ssd:Connectors>')
-        for vname in sorted(used[inst]):
-            v = known[vname]
-            lines.append(f'          <ssd:Connector name={quoteattr(vname)} '
-                         f'kind="{kinds.get(v.causality, "output")}"><ssc:Real/></ssd:Connector>')
-        lines.append('        </ssd:Connectors>')
-        if values:
-            lines += ['        <ssd:ParameterBindings>', '          <ssd:ParameterBinding>',
-                      '            <ssd:ParameterValues>',
-                      f'              <ssv:ParameterSet version="1.0" name={quoteattr(parameter_set)}>',
-                      '                <ssv:Parameters>']
-            for vname, value in values.items():
-                t = ssv_type[known[vname].type]
-                value = typed_value(known[vname], value)
-                if t == "Boolean":
-                    literal = "true" if value else "false"
-                elif t == "Enumeration":   # SSP writes the item's name
-                    items = {int(i.value): i.name for i in known[vname].declaredType.items}
-                    literal = items[value]
-                else:
-                    literal = repr(value)
-                lines.append(f'                  <ssv:Parameter name={quoteattr(vname)}>'
-                             f'<ssv:{t} value={quoteattr(literal)}/></ssv:Parameter>')
-            lines += ['                </ssv:Parameters>', '              </ssv:ParameterSet>',
-                      '            </ssd:ParameterValues>', '          </ssd:ParameterBinding>',
-                      '        </ssd:ParameterBindings>']
-        lines.append('      </ssd:Component>')
-    lines += ['    </ssd:Elements>', '    <ssd:Connections>']
-    for a, av, b, bv in connections:
-        lines.append(f'      <ssd:Connection startElement={quoteattr(a)} startConnector={quoteattr(av)} '
-                     f'endElement={quoteattr(b)} endConnector={quoteattr(bv)}/>')
-    lines += ['    </ssd:Connections>', '  </ssd:System>',
-              '  <ssd:DefaultExperiment startTime="0"/>', '</ssd:SystemStructureDescription>', '']
-    (directory / "SystemStructure.ssd").write_text("\n".join(lines), encoding="utf-8")
+
+def closed_loop_scenario(directory: Path, steps: int = CLOSED_LOOP_STEPS, step: float = H) -> Path:
+    """The closed-loop scenario (PLANT_CLOSED_LOOP, CONTROLLER_CLOSED_LOOP, `steps` steps of
+    `step` s) as a scenario folder `directory`/closed_loop, written as the shipped ones are
+    (orchestration/scenarios/make_scenarios.py); `attitude-fmu export` makes of it what an
+    engine reads (closed_loop_export)."""
+    from orchestration.scenarios import make_scenarios
+
+    def catalog_values(parameters):
+        return {name: make_scenarios.item(ENUMERATION_ITEMS[name][value])
+                if name in ENUMERATION_ITEMS else make_scenarios.Value(value, repr(value))
+                for name, value in parameters.items()}
+
+    scenario = dict(description="The interoperability tests' closed loop.",
+                    shows="The closed loop of tests/interop (docs/INTEROP.md).",
+                    plant=catalog_values(PLANT_CLOSED_LOOP),
+                    controller=catalog_values(CONTROLLER_CLOSED_LOOP),
+                    step_size=step, stop_time=steps * step, record_interval=1)
+    items = {component: make_scenarios.enumeration_items(model)
+             for component, model in make_scenarios.COMPONENTS}
+    folder = directory / "closed_loop"
+    make_scenarios.write_scenario(folder, "closed_loop", scenario, items)
+    return folder
+
+
+def closed_loop_export(format: str, directory: Path, steps: int = CLOSED_LOOP_STEPS,
+                       step: float = H) -> Path:
+    """What `attitude-fmu export closed_loop --format FORMAT` writes for the closed-loop
+    scenario (closed_loop_scenario) into `directory`: the .ssp, or Maestro's mm.json."""
+    from orchestration.export import export
+    return export(closed_loop_scenario(directory, steps, step), format, directory)
+
+
+def unpacked(archive: Path, directory: Path) -> Path:
+    """The .ssp `archive` extracted into the folder `directory`."""
+    with zipfile.ZipFile(archive) as z:
+        z.extractall(directory)
     return directory
-
-
-def zip_ssp(directory: Path, target: Path) -> Path:
-    """The folder `directory` packed as the .ssp archive `target`."""
-    with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as z:
-        for f in sorted(directory.rglob("*")):
-            if f.is_file():
-                z.write(f, f.relative_to(directory).as_posix())
-    return target
 
 
 def closed_loop_connections(plant: str = "plant", controller: str = "controller") -> list:
     return ([(plant, n, controller, n) for n in CONNECTED]
             + [(controller, n, plant, n) for n in TORQUE])
+
+
+def isolated(function, *arguments):
+    """function(*arguments) in a new Python process (a module-level function of an
+    importable module), for an engine that may abort its process (libcosim panics on an
+    SSP it cannot read): the abort fails the test, with the engine's message on stderr."""
+    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures.process import BrokenProcessPool
+    from multiprocessing import get_context
+    with ProcessPoolExecutor(1, mp_context=get_context("spawn")) as pool:
+        try:
+            return pool.submit(function, *arguments).result()
+        except BrokenProcessPool:
+            pytest.fail(f"{function.__module__}.{function.__name__}{arguments!r} aborted its "
+                        "process (see the captured stderr)")
 
 
 _SCRATCH: list[Path] = []

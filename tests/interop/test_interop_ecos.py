@@ -21,9 +21,11 @@ ecospy = ic.import_engine("ecospy", "ecospy not installed (or its libtbb12 missi
                                    "run scripts/install-engines.sh")
 from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure  # noqa: E402
 
+from orchestration.scenario import PARAMETER_SET as SCENARIO_SET  # noqa: E402
+
 ENGINE = "ecos"
 EXPECTED_ORDERING = "jacobi"
-PARAMETER_SET = "initial"
+PARAMETER_SET = SCENARIO_SET   # the set of the exported .ssp files, applied by name
 
 EcosLib.set_log_level("warn")
 
@@ -73,6 +75,36 @@ def run_ssp(ssp_path, record: dict, steps: int, step: float = ic.H) -> dict:
         return _simulate(sim, record, steps, PARAMETER_SET)
 
 
+def run_archive(archive, parameters: dict, steps: int, step: float) -> tuple[dict, dict]:
+    """Ecos simulation of the .ssp `archive` as it is, its parameter set
+    PARAMETER_SET applied at init, `steps` steps of `step` s (Ecos
+    reads no step from an SSP).
+
+    parameters: {instance: {variable: SSV type}} to read back after init. Returns
+    ({instance: {name: value}}, trajectory of every Real output, "controller." before a
+    controller output whose name the plant has). For ic.isolated.
+    """
+    getters = {"Real": "get_real", "Integer": "get_integer", "Boolean": "get_bool"}
+    with EcosSimulation(ssp_path=str(archive), step_size=step) as sim:
+        assert sim.init(parameter_set=PARAMETER_SET), f"ecos init failed: {EcosLib.get_last_error()}"
+        read_back = {inst: {name: getattr(sim, getters[kind])(f"{inst}::{name}")
+                            for name, kind in names.items()}
+                     for inst, names in parameters.items()}
+        plant, ctrl = ic.outputs_of(ic.fmu(ic.PLANT)), ic.outputs_of(ic.fmu(ic.CONTROLLER))
+        columns = [("plant", n, n) for n in plant] + [
+            ("controller", n, f"controller.{n}" if n in plant else n) for n in ctrl]
+        rows, times = [], [sim.get_time()]
+        rows.append([sim.get_real(f"{inst}::{n}") for inst, n, _ in columns])
+        for _ in range(steps):
+            times.append(sim.step())
+            rows.append([sim.get_real(f"{inst}::{n}") for inst, n, _ in columns])
+        sim.terminate()
+    data = np.array(rows, dtype=float)
+    traj = {"time": np.array(times, dtype=float)}
+    traj.update({key: data[:, j] for j, (_, _, key) in enumerate(columns)})
+    return read_back, traj
+
+
 def _merge(res: dict, plant_outputs) -> dict:
     traj = dict(res["plant"])
     for n, v in res["controller"].items():
@@ -90,18 +122,14 @@ def closed_loop(steps: int = ic.CLOSED_LOOP_STEPS, step: float = ic.H) -> dict:
     return _merge(res, ic.outputs_of(plant))
 
 
-def closed_loop_ssp(tmp: Path) -> Path:
-    plant, ctrl = ic.fmu(ic.PLANT), ic.fmu(ic.CONTROLLER)
-    folder = ic.write_ssp(tmp / "closed_loop", {
-        "plant": (ic.enumerations_as_integers(plant, tmp / "p"), ic.PLANT_CLOSED_LOOP),
-        "controller": (ic.enumerations_as_integers(ctrl, tmp / "c"), ic.CONTROLLER_CLOSED_LOOP)},
-        ic.closed_loop_connections(), parameter_set=PARAMETER_SET)
-    return ic.zip_ssp(folder, tmp / "closed_loop.ssp")
+def closed_loop_ssp(tmp: Path, steps: int = ic.CLOSED_LOOP_STEPS) -> Path:
+    """The closed loop's .ssp (ic.closed_loop_export)."""
+    return ic.closed_loop_export("ssp", tmp, steps)
 
 
 def closed_loop_from_ssp(steps: int = ic.CLOSED_LOOP_STEPS, step: float = ic.H) -> dict:
     plant, ctrl = ic.fmu(ic.PLANT), ic.fmu(ic.CONTROLLER)
-    path = closed_loop_ssp(ic.scratch_dir("ecos-ssp"))
+    path = closed_loop_ssp(ic.scratch_dir("ecos-ssp"), steps)
     res = run_ssp(path, {"plant": ic.outputs_of(plant), "controller": ic.outputs_of(ctrl)}, steps, step)
     return _merge(res, ic.outputs_of(plant))
 
@@ -137,7 +165,7 @@ def test_closed_loop_from_ssp_equals_api():
 
 def test_cli_runs_the_ssp(tmp_path):
     exe = ecos_cli()
-    ssp = closed_loop_ssp(tmp_path)
+    ssp = closed_loop_ssp(tmp_path, steps=50)
     steps = 50
     proc = subprocess.run([str(exe), "simulate", "--path", str(ssp), "--stepSize", str(ic.H),
                            "--stopTime", str(steps * ic.H), "--parameterSet", PARAMETER_SET,

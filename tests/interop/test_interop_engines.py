@@ -57,13 +57,10 @@ def test_closed_loop_ordering(engine):
 
 
 def our_master(ordering: str) -> dict:
-    folder = ic.write_ssp(ic.scratch_dir("master"), {
-        "plant": (ic.fmu(ic.PLANT), ic.PLANT_CLOSED_LOOP),
-        "controller": (ic.fmu(ic.CONTROLLER), ic.CONTROLLER_CLOSED_LOOP),
-    }, ic.closed_loop_connections())
-    with Master(load_scenario(folder)) as master:
-        values = master.run(step_size=ic.H, stop_time=ic.CLOSED_LOOP_STEPS * ic.H, ordering=ordering,
-                            record_interval=1).values
+    """The project's master on the closed loop's .ssp as it is (ic.closed_loop_export)."""
+    archive = ic.closed_loop_export("ssp", ic.scratch_dir("master"))
+    with Master(load_scenario(archive)) as master:
+        values = master.run(ordering=ordering).values
     return {name: values[name] for name in values.dtype.names}
 
 

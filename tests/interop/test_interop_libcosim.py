@@ -15,7 +15,7 @@ import pytest
 import interop_common as ic
 
 ic.import_engine("libcosimpy.CosimExecution", "libcosimpy not installed: run scripts/install-engines.sh")
-from libcosimpy.CosimEnums import CosimVariableType  # noqa: E402
+from libcosimpy.CosimEnums import CosimVariableCausality, CosimVariableType  # noqa: E402
 from libcosimpy.CosimExecution import CosimExecution  # noqa: E402
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level  # noqa: E402
 from libcosimpy.CosimObserver import CosimObserver  # noqa: E402
@@ -116,6 +116,68 @@ def run_ssp(ssp_path, record: dict, steps: int, step: float = ic.H) -> dict:
     return _observe(execution, indices, record, steps, step)
 
 
+def run_archive(archive, parameters: dict, steps: int) -> tuple[dict, dict]:
+    """libcosim execution of the .ssp `archive` as it is (its step from its
+    com.opensimulationplatform annotation): `steps` steps, stopping early when a step fails.
+
+    parameters: {instance: [variable names]} to read back after the first step (the
+    execution initializes on it). Returns ({instance: {name: value, or None when libcosim
+    has no such variable}}, trajectory of every Real output with "controller." before a
+    controller output whose name the plant has). For ic.isolated: a libcosim panic aborts
+    its process.
+    """
+    execution = CosimExecution.from_ssp_file(ssp_path=str(archive))
+    indices = {inst: execution.slave_index_from_instance_name(inst) for inst in parameters}
+    variables = {inst: {v.name.decode(): v for v in execution.slave_variables(index)}
+                 for inst, index in indices.items()}
+    outputs = {inst: [name for name, v in found.items()
+                      if CosimVariableCausality(v.causality) == CosimVariableCausality.OUTPUT
+                      and CosimVariableType(v.type) == CosimVariableType.REAL]
+               for inst, found in variables.items()}
+    series = CosimObserver.create_time_series(buffer_size=steps + 10)
+    last = CosimObserver.create_last_value()
+    assert execution.add_observer(series) and execution.add_observer(last)
+    for inst, names in outputs.items():
+        for name in names:
+            assert series.start_time_series(indices[inst], variables[inst][name].reference,
+                                            CosimVariableType.REAL)
+    first_step_done = execution.step(1)
+    read_back = {inst: {name: _last_value(last, indices[inst], variables[inst].get(name))
+                        for name in names} for inst, names in parameters.items()}
+    if first_step_done and steps > 1:
+        execution.step(steps - 1)
+    # the time-series observer holds steps 0..k; libcosimpy 0.0.6 returns all but the last
+    # of them (see _observe): the last-value observer gives that one, when it is later
+    now = execution.status().current_time
+    traj = {}
+    for inst, names in outputs.items():
+        for name in names:
+            vr = variables[inst][name].reference
+            times, _, values = series.time_series_real_samples(indices[inst], vr, from_step=0,
+                                                               sample_count=steps + 1)
+            times, values = list(times), list(values)
+            if not times or now > times[-1]:
+                times.append(now)
+                values += last.last_real_values(indices[inst], [vr])
+            key = f"controller.{name}" if inst == "controller" and name in outputs["plant"] else name
+            traj[key] = np.array(values, dtype=float)
+            traj["time"] = np.array(times, dtype=float) * 1e-9
+    return read_back, traj
+
+
+def _last_value(observer, index, variable):
+    if variable is None:
+        return None
+    kind = CosimVariableType(variable.type)
+    if kind == CosimVariableType.REAL:
+        return observer.last_real_values(index, [variable.reference])[0]
+    if kind == CosimVariableType.INTEGER:
+        return observer.last_integer_values(index, [variable.reference])[0]
+    if kind == CosimVariableType.BOOLEAN:
+        return bool(observer.last_boolean_values(index, [variable.reference])[0])
+    return observer.last_string_values(index, [variable.reference])[0]
+
+
 def closed_loop(steps: int = ic.CLOSED_LOOP_STEPS, step: float = ic.H) -> dict:
     """The closed-loop scenario in libcosim: one trajectory (plant outputs, and the
     controller's outputs prefixed "controller." where the names clash)."""
@@ -127,13 +189,11 @@ def closed_loop(steps: int = ic.CLOSED_LOOP_STEPS, step: float = ic.H) -> dict:
 
 
 def closed_loop_from_ssp(steps: int = ic.CLOSED_LOOP_STEPS, step: float = ic.H, packed=True) -> dict:
+    """The closed loop from its .ssp (ic.closed_loop_export), or that archive unpacked."""
     plant, ctrl = ic.fmu(ic.PLANT), ic.fmu(ic.CONTROLLER)
     tmp = ic.scratch_dir("libcosim-ssp")
-    folder = ic.write_ssp(tmp / "closed_loop", {
-        "plant": (ic.enumerations_as_integers(plant, tmp / "p"), ic.PLANT_CLOSED_LOOP),
-        "controller": (ic.enumerations_as_integers(ctrl, tmp / "c"), ic.CONTROLLER_CLOSED_LOOP)},
-        ic.closed_loop_connections())
-    path = ic.zip_ssp(folder, tmp / "closed_loop.ssp") if packed else folder
+    archive = ic.closed_loop_export("ssp", tmp, steps, step)
+    path = archive if packed else ic.unpacked(archive, tmp / "unpacked")
     res = run_ssp(path, {"plant": ic.outputs_of(plant), "controller": ic.outputs_of(ctrl)}, steps, step)
     return _merge(res, ic.outputs_of(plant))
 

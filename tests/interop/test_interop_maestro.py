@@ -161,15 +161,23 @@ def run(instances: dict, connections: list, record: dict, steps: int, step: floa
 
 
 def closed_loop(steps: int = ic.CLOSED_LOOP_STEPS, step: float = ic.H) -> dict:
-    """The closed-loop scenario in Maestro: one trajectory (as test_interop_libcosim.closed_loop)."""
-    plant, ctrl = ic.fmu(ic.PLANT), ic.fmu(ic.CONTROLLER)
-    p_out, c_out = ic.outputs_of(plant), ic.outputs_of(ctrl)
-    res = run({"plant": (plant, ic.PLANT_CLOSED_LOOP), "controller": (ctrl, ic.CONTROLLER_CLOSED_LOOP)},
-              ic.closed_loop_connections(), {"plant": p_out, "controller": c_out}, steps, step)
-    traj = dict(res["plant"])
-    for n, v in res["controller"].items():
-        if n != "time":
-            traj[f"controller.{n}" if n in p_out else n] = v
+    """The closed-loop scenario in Maestro, from the multi-model `attitude-fmu export
+    --format maestro` writes for it (ic.closed_loop_export): one trajectory (as
+    test_interop_libcosim.closed_loop)."""
+    multi_model = ic.closed_loop_export("maestro", ic.scratch_dir("maestro-closed-loop"), steps, step)
+    work = multi_model.parent
+    _java(["import", "sg1", multi_model.name, "-output=gen"], work, "import")
+    _java(["interpret", "gen/spec.mabl", "-runtime=gen/spec.runtime.json", "-output=res"],
+          work, "interpret")
+    table = read_outputs_csv(work / "res" / "outputs.csv")
+    p_out, c_out = ic.outputs_of(ic.fmu(ic.PLANT)), ic.outputs_of(ic.fmu(ic.CONTROLLER))
+    traj = {"time": table["time"]}
+    for instance, key, names in (("plant", "{SpacecraftPlant}", p_out),
+                                 ("controller", "{AttitudeController}", c_out)):
+        for n in names:
+            column = f"{key}.{instance}.{n}"
+            assert column in table, f"{column} not in Maestro's outputs.csv ({list(table)[:5]}...)"
+            traj[f"controller.{n}" if instance == "controller" and n in p_out else n] = table[column]
     return traj
 
 
