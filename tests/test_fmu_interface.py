@@ -51,6 +51,38 @@ def test_controller_torque_depends_directly_on_the_measurement():
     assert all(u.dependencies == [] for u in plant.outputs)
 
 
+ATTITUDE_INPUTS = [f"{name}[{i}]" for name, n in (("Phi", 3), ("Lambda", 4), ("q", 3), ("sigma", 3))
+                   for i in range(1, n + 1)]
+RATE_INPUTS = [f"omega[{i}]" for i in (1, 2, 3)]
+#: the inputs each output depends on directly (the groups of the variable tables):
+#: the laws (31), (35), (37), (41), (45), (47) read the attitude and the rate
+DIRECT_INPUTS = {
+    "SpacecraftPlant": {},      # its outputs are its state: no input reaches them directly
+    "AttitudeController": {"M_c": ATTITUDE_INPUTS + RATE_INPUTS, "omega_c": ATTITUDE_INPUTS,
+                           "omega_c_dot": ATTITUDE_INPUTS + RATE_INPUTS, "V_c": ATTITUDE_INPUTS,
+                           "V_d": ATTITUDE_INPUTS + RATE_INPUTS, "attitudeError": ATTITUDE_INPUTS,
+                           "Phi_s": []},
+    "AttitudeLoop": {},         # no inputs
+}
+
+
+@pytest.mark.parametrize("model", sorted(DIRECT_INPUTS))
+def test_model_structure_dependencies(model):
+    """Outputs list the inputs of their groups; InitialUnknowns (the same outputs) list
+    those inputs and every parameter, the knowns the initial outputs are computed from,
+    so that no importer assumes a dependency on every input (an absent attribute)."""
+    description = fmpy.read_model_description(str(fmu_path(model)))
+    parameters = {v.name for v in description.modelVariables if v.causality == "parameter"}
+    assert [u.variable.name for u in description.initialUnknowns] == [
+        u.variable.name for u in description.outputs]
+    for output, initial in zip(description.outputs, description.initialUnknowns):
+        name = output.variable.name.split("[")[0]
+        expected = set(DIRECT_INPUTS[model].get(name, []))
+        assert output.dependencies is not None and initial.dependencies is not None, name
+        assert {v.name for v in output.dependencies} == expected, output.variable.name
+        assert {v.name for v in initial.dependencies} == expected | parameters, initial.variable.name
+
+
 def _start(variable):
     if variable.type == "Real":
         return float(variable.start)

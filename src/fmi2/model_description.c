@@ -179,28 +179,43 @@ static void write_variable(FILE *out, const fmu_variable *v, size_t vr, bool int
     fputs("/>\n    </ScalarVariable>\n", out);
 }
 
-/* Outputs list the inputs they depend on directly; initial unknowns (the
- * outputs) depend on every known, which an absent attribute says. */
+/* The dependencies attribute of an unknown: the inputs of the groups v depends on
+ * directly and, with parameters, every parameter. */
+static void write_dependencies(FILE *out, const fmu_model_info *info, const fmu_variable *v, bool parameters)
+{
+    fputs(" dependencies=\"", out);
+    const char *separator = "";
+    for (size_t j = 0; j < info->n_variables; j++) {
+        const fmu_variable *known = &info->variables[j];
+        if ((known->causality == FMU_INPUT && (known->input_group & v->depends_on)) ||
+            (parameters && known->causality == FMU_PARAMETER)) {
+            fprintf(out, "%s%zu", separator, j + 1);
+            separator = " ";
+        }
+    }
+    fputc('"', out);
+}
+
+/* Outputs list the inputs they depend on directly. The initial unknowns (the
+ * outputs) depend on the same inputs and on the parameters (initial="exact", knowns
+ * of Initialization Mode too), from which the initial state is computed: listed,
+ * since an absent attribute means "every known", every input included, which
+ * importers read as an algebraic loop (OMSimulator did). */
 static void write_structure(FILE *out, const fmu_model_info *info)
 {
     fputs("  <ModelStructure>\n    <Outputs>\n", out);
     for (size_t i = 0; i < info->n_variables; i++) {
-        const fmu_variable *v = &info->variables[i];
-        if (v->causality != FMU_OUTPUT) continue;
-        fprintf(out, "      <Unknown index=\"%zu\" dependencies=\"", i + 1);
-        const char *separator = "";
-        for (size_t j = 0; j < info->n_variables; j++) {
-            const fmu_variable *input = &info->variables[j];
-            if (input->causality == FMU_INPUT && (input->input_group & v->depends_on)) {
-                fprintf(out, "%s%zu", separator, j + 1);
-                separator = " ";
-            }
-        }
-        fputs("\"/>\n", out);
+        if (info->variables[i].causality != FMU_OUTPUT) continue;
+        fprintf(out, "      <Unknown index=\"%zu\"", i + 1);
+        write_dependencies(out, info, &info->variables[i], false);
+        fputs("/>\n", out);
     }
     fputs("    </Outputs>\n    <InitialUnknowns>\n", out);
     for (size_t i = 0; i < info->n_variables; i++) {
-        if (info->variables[i].causality == FMU_OUTPUT) fprintf(out, "      <Unknown index=\"%zu\"/>\n", i + 1);
+        if (info->variables[i].causality != FMU_OUTPUT) continue;
+        fprintf(out, "      <Unknown index=\"%zu\"", i + 1);
+        write_dependencies(out, info, &info->variables[i], true);
+        fputs("/>\n", out);
     }
     fputs("    </InitialUnknowns>\n  </ModelStructure>\n", out);
 }
