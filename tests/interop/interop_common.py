@@ -469,6 +469,41 @@ def closed_loop_connections(plant: str = "plant", controller: str = "controller"
             + [(controller, n, plant, n) for n in TORQUE])
 
 
+#: the components of every shipped scenario
+INSTANCES = ("plant", "controller")
+
+_SSV = "{http://ssp-standard.org/SSP1/SystemStructureParameterValues}"
+
+
+def ssv_values(archive) -> dict:
+    """{instance: {variable: (SSV type, value)}} of the archive's .ssv files."""
+    from lxml import etree
+    convert = {"Real": float, "Integer": int, "Boolean": lambda text: text in ("true", "1")}
+    values = {}
+    with zipfile.ZipFile(archive) as zf:
+        for instance in INSTANCES:
+            root = etree.fromstring(zf.read(f"resources/{instance}.ssv"))
+            values[instance] = {}
+            for parameter in root.iter(f"{_SSV}Parameter"):
+                (typed,) = list(parameter)
+                kind = etree.QName(typed).localname
+                values[instance][parameter.get("name")] = (kind, convert[kind](typed.get("value")))
+    return values
+
+
+def assert_read_back(engine: str, name: str, expected: dict, read_back: dict):
+    """Every parameter of `expected` (ssv_values) has its value in `read_back`."""
+    wrong = []
+    for instance, parameters in expected.items():
+        for variable, (kind, value) in parameters.items():
+            got = read_back[instance].get(variable)
+            if got is None or type(value)(got) != value:
+                wrong.append(f"{instance}.{variable} = {got!r}, the .ssv gives {value!r}")
+    assert not wrong, f"{engine} on {name}.ssp: " + "; ".join(wrong)
+    count = sum(map(len, expected.values()))
+    assert count > 30, f"{name}: only {count} parameters"
+
+
 def isolated(function, *arguments):
     """function(*arguments) in a new Python process (a module-level function of an
     importable module), for an engine that may abort its process (libcosim panics on an

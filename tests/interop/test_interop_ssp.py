@@ -15,69 +15,28 @@ cannot read, as it did on the ssv:Enumeration the scenarios used to hold.
 from __future__ import annotations
 
 import functools
-import zipfile
 
 import numpy as np
 import pytest
-from lxml import etree
 
 import interop_common as ic
 from orchestration import Master
-from orchestration.export import export
 from orchestration.master import SimulationStopped
 from orchestration.scenario import load_scenario, scenario_names
-
-SSV = "{http://ssp-standard.org/SSP1/SystemStructureParameterValues}"
-INSTANCES = ("plant", "controller")
-
-
-@pytest.fixture(scope="module")
-def archives(tmp_path_factory):
-    ic.fmu(ic.PLANT)   # skips when the FMUs are not built
-    out = tmp_path_factory.mktemp("ssp")
-    return {name: export(name, "ssp", out) for name in scenario_names()}
-
-
-def ssv_values(archive) -> dict:
-    """{instance: {variable: (SSV type, value)}} of the archive's .ssv files."""
-    convert = {"Real": float, "Integer": int, "Boolean": lambda text: text in ("true", "1")}
-    values = {}
-    with zipfile.ZipFile(archive) as zf:
-        for instance in INSTANCES:
-            root = etree.fromstring(zf.read(f"resources/{instance}.ssv"))
-            values[instance] = {}
-            for parameter in root.iter(f"{SSV}Parameter"):
-                (typed,) = list(parameter)
-                kind = etree.QName(typed).localname
-                values[instance][parameter.get("name")] = (kind, convert[kind](typed.get("value")))
-    return values
-
-
-def assert_read_back(engine: str, name: str, expected: dict, read_back: dict):
-    """Every parameter of `expected` (ssv_values) has its value in `read_back`."""
-    wrong = []
-    for instance, parameters in expected.items():
-        for variable, (kind, value) in parameters.items():
-            got = read_back[instance].get(variable)
-            if got is None or type(value)(got) != value:
-                wrong.append(f"{instance}.{variable} = {got!r}, the .ssv gives {value!r}")
-    assert not wrong, f"{engine} on {name}.ssp: " + "; ".join(wrong)
-    count = sum(map(len, expected.values()))
-    assert count > 30, f"{name}: only {count} parameters"
 
 
 @functools.cache
 def master_run(archive):
     """The project's master on the archive as it is, in Jacobi: (trajectory, read-back);
     once per archive."""
-    expected = ssv_values(archive)
+    expected = ic.ssv_values(archive)
     with Master(load_scenario(archive)) as master:
         try:
             result = master.run(ordering="jacobi", record_interval=1)
         except SimulationStopped as stopped:
             result = stopped.result
         read_back = {instance: master.read(instance, list(expected[instance]))
-                     for instance in INSTANCES}
+                     for instance in ic.INSTANCES}
     values = result.values
     return {name: np.asarray(values[name]) for name in values.dtype.names}, read_back
 
@@ -97,19 +56,19 @@ def assert_matches_master(engine: str, name: str, trajectory: dict, ours: dict, 
 @pytest.mark.parametrize("name", scenario_names())
 def test_master_reads_every_parameter(archives, name):
     _, read_back = master_run(archives[name])
-    assert_read_back("master", name, ssv_values(archives[name]), read_back)
+    ic.assert_read_back("master", name, ic.ssv_values(archives[name]), read_back)
 
 
 @pytest.mark.parametrize("name", scenario_names())
 def test_libcosim_runs_the_archive_as_is(archives, name):
     libcosim = pytest.importorskip("test_interop_libcosim")
     archive = archives[name]
-    expected = ssv_values(archive)
+    expected = ic.ssv_values(archive)
     scenario = load_scenario(archive)
     steps = int(round((scenario.stop_time - scenario.start_time) / scenario.step_size))
     read_back, trajectory = ic.isolated(libcosim.run_archive, str(archive),
-                                        {i: list(expected[i]) for i in INSTANCES}, steps)
-    assert_read_back("libcosim", name, expected, read_back)
+                                        {i: list(expected[i]) for i in ic.INSTANCES}, steps)
+    ic.assert_read_back("libcosim", name, expected, read_back)
     ours, _ = master_run(archive)
     assert_matches_master("libcosim", name, trajectory, ours, scenario.step_size)
 
@@ -118,14 +77,14 @@ def test_libcosim_runs_the_archive_as_is(archives, name):
 def test_ecos_runs_the_archive_as_is(archives, name):
     ecos = pytest.importorskip("test_interop_ecos")
     archive = archives[name]
-    expected = ssv_values(archive)
+    expected = ic.ssv_values(archive)
     scenario = load_scenario(archive)
     steps = int(round((scenario.stop_time - scenario.start_time) / scenario.step_size))
     read_back, trajectory = ic.isolated(
         ecos.run_archive, str(archive),
-        {i: {v: kind for v, (kind, _) in expected[i].items()} for i in INSTANCES},
+        {i: {v: kind for v, (kind, _) in expected[i].items()} for i in ic.INSTANCES},
         steps, scenario.step_size)
-    assert_read_back("ecos", name, expected, read_back)
+    ic.assert_read_back("ecos", name, expected, read_back)
     ours, _ = master_run(archive)
     assert_matches_master("ecos", name, trajectory, ours, scenario.step_size)
 
@@ -145,7 +104,7 @@ def test_fmpy_reader_reads_every_parameter(archives, name):
                     values[p.name] = {"Real": float, "Integer": int,
                                       "Boolean": lambda t: t in ("true", "1")}[p.type](p.value)
         read_back[component.name] = values
-    assert_read_back("fmpy read_ssd", name, ssv_values(archives[name]), read_back)
+    ic.assert_read_back("fmpy read_ssd", name, ic.ssv_values(archives[name]), read_back)
 
 
 @pytest.mark.xfail(strict=True, reason="fmpy 0.3.32 fmpy.ssp.simulation.set_value sets a "
@@ -172,4 +131,4 @@ def test_fmpy_simulate_ssp_sets_every_parameter(archives):
         read_back[component.name] = {p.name.split(".", 1)[1]: simulation.get_value(component, p.name.split(".", 1)[1])
                                      for p in parameter_set.parameters}
         simulation.free_fmu(component)
-    assert_read_back("fmpy simulate_ssp", name, ssv_values(archives[name]), read_back)
+    ic.assert_read_back("fmpy simulate_ssp", name, ic.ssv_values(archives[name]), read_back)

@@ -1,0 +1,171 @@
+"""OMSimulator (OpenModelica's SSP/FMI engine) on every shipped scenario's .ssp, as it is.
+
+Runs when the environment variable OMSIMULATOR names the OMSimulator executable (it is
+not on the package registries; docs/INTEROP.md says how to build it); skipped otherwise,
+also in CI. Its C API is libOMSimulator.so beside it (OMSIMULATOR_LIBRARY to name another),
+called through ctypes in a process of its own.
+
+- CLI: `OMSimulator SCENARIO.ssp --stopTime=T --resultFile=R.csv` (the step comes from the
+  archive's OMSimulator annotation) runs without an error or warning in its log, and its
+  trajectory is the project's master's in Gauss–Seidel, OMSimulator's ordering for this
+  loop (the plant first: its outputs depend on no input), to 1e-9 relative to 1 + |value|
+  (the CSV holds 12 significant digits).
+- C API: after oms_initialize every parameter the .ssv files set reads back (oms_getReal,
+  oms_getInteger, oms_getBoolean), and oms_simulate gives the same trajectory.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import interop_common as ic
+from orchestration.scenario import load_scenario, scenario_names
+
+EXPECTED_ORDERING = "gauss-seidel"
+LOG_PROBLEMS = ("error", "warning")
+
+
+def omsimulator() -> Path:
+    path = os.environ.get("OMSIMULATOR")
+    if not path:
+        pytest.skip("OMSIMULATOR (the OMSimulator executable) not set")
+    if not (Path(path).is_file() and os.access(path, os.X_OK)):
+        pytest.fail(f"OMSIMULATOR={path} is not an executable file")
+    return Path(path)
+
+
+def library(executable: Path) -> Path:
+    named = os.environ.get("OMSIMULATOR_LIBRARY")
+    if named:
+        return Path(named)
+    found = sorted(executable.resolve().parents[1].rglob("libOMSimulator.so"))
+    if not found:
+        pytest.skip(f"no libOMSimulator.so under {executable.resolve().parents[1]} "
+                    "(set OMSIMULATOR_LIBRARY)")
+    return found[0]
+
+
+def read_result(csv: Path, model: str) -> dict:
+    """OMSimulator's CSV result: "time" and "<model>.<system>.<instance>.<variable>" columns;
+    a trajectory with plant outputs by name and "controller." before a controller output
+    whose name the plant has."""
+    lines = [line for line in csv.read_text().splitlines() if line.strip()]
+    header = [name.strip().strip('"') for name in lines[0].split('","')]
+    header = [name.strip('"') for name in header]
+    data = np.array([[float(x) for x in line.split(",")] for line in lines[1:]], dtype=float)
+    assert data.shape[1] == len(header), f"{csv}: {len(header)} names for {data.shape[1]} columns"
+    columns = dict(zip(header, data.T))
+    plant = {name.split(".", 3)[3] for name in columns if name.startswith(f"{model}.system.plant.")}
+    trajectory = {"time": columns["time"]}
+    for name, values in columns.items():
+        parts = name.split(".", 3)
+        if len(parts) == 4 and parts[:2] == [model, "system"]:
+            instance, variable = parts[2], parts[3]
+            key = f"controller.{variable}" if instance == "controller" and variable in plant else variable
+            trajectory[key] = values
+    return trajectory
+
+
+def master(archive, ordering: str) -> dict:
+    from orchestration import Master
+    from orchestration.master import SimulationStopped
+    with Master(load_scenario(archive)) as m:
+        try:
+            result = m.run(ordering=ordering, record_interval=1)
+        except SimulationStopped as stopped:
+            result = stopped.result
+    return {name: np.asarray(result.values[name]) for name in result.values.dtype.names}
+
+
+def assert_ordering(what: str, name: str, trajectory: dict, archive, step: float):
+    """The trajectory is the master's in EXPECTED_ORDERING (and not in the other)."""
+    errors = {o: ic.max_difference(trajectory, master(archive, o), ic.CONNECTED, step)
+              for o in ("gauss-seidel", "jacobi")}
+    matched = [o for o, e in errors.items() if e[0] <= 1e-9]
+    ic.ORDERINGS_FOUND[f"{what} {name}.ssp"] = (matched, errors)
+    detail = ", ".join(f"{o}: {e[0]:.2e} ({e[1]} at t={e[2]})" for o, e in errors.items())
+    assert matched == [EXPECTED_ORDERING], f"{what} on {name}.ssp matched {matched}; {detail}"
+
+
+@pytest.mark.parametrize("name", scenario_names())
+def test_cli_runs_the_archive_as_is(archives, name, tmp_path):
+    executable = omsimulator()
+    archive = archives[name]
+    scenario = load_scenario(archive)
+    model = name.replace("-", "_")
+    result = tmp_path / f"{model}_res.csv"
+    proc = subprocess.run([str(executable), str(archive), f"--stopTime={scenario.stop_time!r}",
+                           f"--resultFile={result}"], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=900)
+    log = proc.stdout + proc.stderr
+    (tmp_path / "omsimulator.log").write_text(log)
+    problems = [line for line in log.splitlines()
+                if line.split(":", 1)[0].strip().lower() in LOG_PROBLEMS]
+    if name == "gimbal-lock-euler":   # the controller's fmi2Discard at |gamma| > 89 deg
+        assert proc.returncode != 0 or problems, f"OMSimulator ran through the discard:\n{log}"
+    else:
+        assert proc.returncode == 0 and not problems, f"OMSimulator on {name}.ssp:\n{log}"
+    assert result.is_file(), f"OMSimulator wrote no {result.name}:\n{log}"
+    assert_ordering("omsimulator-cli", name, read_result(result, model), archive,
+                    scenario.step_size)
+
+
+def run_api(library_path: str, archive: str, parameters: dict, stop_time: float,
+            result_file: str) -> tuple[dict, list]:
+    """OMSimulator's C API on the archive: import, instantiate, initialize, read back
+    `parameters` ({instance: {variable: SSV type}}), simulate to stop_time into
+    result_file. Returns (read-back, the log messages). For ic.isolated."""
+    oms = ctypes.CDLL(library_path)
+    messages = []
+    callback = ctypes.CFUNCTYPE(None, ctypes.c_int, ctypes.c_char_p)(
+        lambda kind, text: messages.append((kind, text.decode(errors="replace"))))
+    oms.oms_setLoggingCallback(callback)
+    cref = ctypes.c_char_p()
+    status = oms.oms_importFile(archive.encode(), ctypes.byref(cref))
+    assert status == 0, f"oms_importFile({archive}) returned {status}: {messages}"
+    model = cref.value
+    for function, *arguments in (("oms_setResultFile", result_file.encode(), 1),
+                                 ("oms_setStopTime", ctypes.c_double(stop_time)),
+                                 ("oms_instantiate",), ("oms_initialize",)):
+        status = getattr(oms, function)(model, *arguments)
+        assert status == 0, f"{function} returned {status}: {messages}"
+    getters = {"Real": ("oms_getReal", ctypes.c_double),
+               "Integer": ("oms_getInteger", ctypes.c_int),
+               "Boolean": ("oms_getBoolean", ctypes.c_bool)}
+    read_back = {}
+    for instance, variables in parameters.items():
+        read_back[instance] = {}
+        for variable, kind in variables.items():
+            function, ctype = getters[kind]
+            value = ctype()
+            signal = b".".join([model, b"system", instance.encode(), variable.encode()])
+            ok = getattr(oms, function)(signal, ctypes.byref(value)) == 0
+            read_back[instance][variable] = value.value if ok else None
+    oms.oms_simulate(model)
+    oms.oms_terminate(model)
+    oms.oms_delete(model)
+    return read_back, messages
+
+
+@pytest.mark.parametrize("name", scenario_names())
+def test_api_reads_every_parameter(archives, name, tmp_path):
+    executable = omsimulator()
+    archive = archives[name]
+    scenario = load_scenario(archive)
+    expected = ic.ssv_values(archive)
+    result = tmp_path / "api_res.csv"
+    read_back, messages = ic.isolated(
+        run_api, str(library(executable)), str(archive),
+        {i: {v: kind for v, (kind, _) in expected[i].items()} for i in ic.INSTANCES},
+        scenario.stop_time, str(result))
+    ic.assert_read_back("OMSimulator C API", name, expected, read_back)
+    if name != "gimbal-lock-euler":
+        assert result.is_file(), f"no result file; log: {messages}"
+        assert_ordering("omsimulator-api", name, read_result(result, name.replace("-", "_")),
+                        archive, scenario.step_size)
