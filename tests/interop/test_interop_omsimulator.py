@@ -13,6 +13,8 @@ called through ctypes in a process of its own.
   (the CSV holds 12 significant digits).
 - C API: after oms_initialize every parameter the .ssv files set reads back (oms_getReal,
   oms_getInteger, oms_getBoolean), and oms_simulate gives the same trajectory.
+- Python API (OMSimulator 3's package beside the executable, its own SSP reader): the same,
+  given the step with setFixedStepSize (it does not read the FixedStepMaster annotation).
 """
 
 from __future__ import annotations
@@ -55,24 +57,25 @@ def library(executable: Path) -> Path:
     return found[0]
 
 
-def read_result(csv: Path, model: str) -> dict:
-    """OMSimulator's CSV result: "time" and "<model>.<system>.<instance>.<variable>" columns;
-    a trajectory with plant outputs by name and "controller." before a controller output
-    whose name the plant has."""
+def read_result(csv: Path, system: str) -> dict:
+    """OMSimulator's CSV result: "time" and "<system>.<instance>.<variable>" columns, the
+    system "<model>.system" (CLI, C API) or "system" (Python API); a trajectory with plant
+    outputs by name and "controller." before a controller output whose name the plant has."""
     lines = [line for line in csv.read_text().splitlines() if line.strip()]
-    header = [name.strip().strip('"') for name in lines[0].split('","')]
-    header = [name.strip('"') for name in header]
+    header = [name.strip('"') for name in lines[0].split('","')]
     data = np.array([[float(x) for x in line.split(",")] for line in lines[1:]], dtype=float)
     assert data.shape[1] == len(header), f"{csv}: {len(header)} names for {data.shape[1]} columns"
     columns = dict(zip(header, data.T))
-    plant = {name.split(".", 3)[3] for name in columns if name.startswith(f"{model}.system.plant.")}
-    trajectory = {"time": columns["time"]}
+    signals = {}
     for name, values in columns.items():
-        parts = name.split(".", 3)
-        if len(parts) == 4 and parts[:2] == [model, "system"]:
-            instance, variable = parts[2], parts[3]
-            key = f"controller.{variable}" if instance == "controller" and variable in plant else variable
-            trajectory[key] = values
+        if name.startswith(system + "."):
+            instance, variable = name[len(system) + 1:].split(".", 1)
+            signals[instance, variable] = values
+    plant = {variable for instance, variable in signals if instance == "plant"}
+    trajectory = {"time": columns["time"]}
+    for (instance, variable), values in signals.items():
+        key = f"controller.{variable}" if instance == "controller" and variable in plant else variable
+        trajectory[key] = values
     return trajectory
 
 
@@ -119,7 +122,7 @@ def test_cli_runs_the_archive_as_is(archives, name, tmp_path):
     # with InitialUnknowns that listed no dependencies it reported "Alg. loop (size 19/115)"
     assert "Alg. loop" not in log, f"OMSimulator finds an algebraic loop in {name}.ssp:\n{log}"
     assert result.is_file(), f"OMSimulator wrote no {result.name}:\n{log}"
-    assert_ordering("omsimulator-cli", name, read_result(result, model), archive,
+    assert_ordering("omsimulator-cli", name, read_result(result, f"{model}.system"), archive,
                     scenario.step_size)
 
 
@@ -174,5 +177,48 @@ def test_api_reads_every_parameter(archives, name, tmp_path):
     ic.assert_read_back("OMSimulator C API", name, expected, read_back)
     if name != "gimbal-lock-euler":
         assert result.is_file(), f"no result file; log: {messages}"
-        assert_ordering("omsimulator-api", name, read_result(result, name.replace("-", "_")),
-                        archive, scenario.step_size)
+        assert_ordering("omsimulator-api", name,
+                        read_result(result, name.replace("-", "_") + ".system"), archive,
+                        scenario.step_size)
+
+
+def run_python_api(package_folder: str, archive: str, parameters: dict, step: float,
+                   stop_time: float, result_file: str) -> dict:
+    """OMSimulator 3's Python API (its package in `package_folder`) on the archive: SSP,
+    instantiate, the fixed step (this API does not read FixedStepMaster), initialize, read
+    back `parameters` ({instance: [variable]}), simulate. Returns the read-back. For
+    ic.isolated."""
+    import sys
+    sys.path.insert(0, package_folder)
+    from OMSimulator import SSP, CRef
+    model = SSP(archive)
+    instance = model.instantiate()
+    instance.setResultFile(result_file)
+    instance.setFixedStepSize(step)
+    instance.setStopTime(stop_time)
+    instance.initialize()
+    read_back = {i: {v: instance.getValue(CRef("system", i, v)) for v in names}
+                 for i, names in parameters.items()}
+    instance.simulate()
+    instance.terminate()
+    instance.delete()
+    return read_back
+
+
+@pytest.mark.parametrize("name", scenario_names())
+def test_python_api_reads_every_parameter(archives, name, tmp_path):
+    executable = omsimulator()
+    package = sorted(executable.resolve().parents[1].rglob("OMSimulator/__init__.py"))
+    if not package:
+        pytest.skip(f"no OMSimulator Python package under {executable.resolve().parents[1]}")
+    archive = archives[name]
+    scenario = load_scenario(archive)
+    expected = ic.ssv_values(archive)
+    result = tmp_path / "python_res.csv"
+    read_back = ic.isolated(run_python_api, str(package[0].parents[1]), str(archive),
+                            {i: list(expected[i]) for i in ic.INSTANCES}, scenario.step_size,
+                            scenario.stop_time, str(result))
+    ic.assert_read_back("OMSimulator Python API", name, expected, read_back)
+    if name != "gimbal-lock-euler":
+        assert_ordering("omsimulator-python", name, read_result(result, "system"), archive,
+                        scenario.step_size)
