@@ -21,7 +21,7 @@ ecospy = ic.import_engine("ecospy", "ecospy not installed (or its libtbb12 missi
                                    "run scripts/install-engines.sh")
 from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure  # noqa: E402
 
-from orchestration.scenario import PARAMETER_SET as SCENARIO_SET  # noqa: E402
+from orchestration.scenario import PARAMETER_SET as SCENARIO_SET, load_scenario  # noqa: E402
 
 ENGINE = "ecos"
 EXPECTED_ORDERING = "jacobi"
@@ -75,17 +75,17 @@ def run_ssp(ssp_path, record: dict, steps: int, step: float = ic.H) -> dict:
         return _simulate(sim, record, steps, PARAMETER_SET)
 
 
-def run_archive(archive, parameters: dict, steps: int, step: float) -> tuple[dict, dict]:
-    """Ecos simulation of the .ssp `archive` as it is, its parameter set
-    PARAMETER_SET applied at init, `steps` steps of `step` s (Ecos
-    reads no step from an SSP).
+def run_archive(archive, parameters: dict, steps: int) -> tuple[dict, dict]:
+    """Ecos simulation of the .ssp `archive` as it is, its parameter set PARAMETER_SET
+    applied at init, `steps` steps of the scenario's step (Ecos reads no step from an SSP:
+    it is given, as `ecos simulate --stepSize` is).
 
     parameters: {instance: {variable: SSV type}} to read back after init. Returns
     ({instance: {name: value}}, trajectory of every Real output, "controller." before a
     controller output whose name the plant has). For ic.isolated.
     """
     getters = {"Real": "get_real", "Integer": "get_integer", "Boolean": "get_bool"}
-    with EcosSimulation(ssp_path=str(archive), step_size=step) as sim:
+    with EcosSimulation(ssp_path=str(archive), step_size=load_scenario(archive).step_size) as sim:
         assert sim.init(parameter_set=PARAMETER_SET), f"ecos init failed: {EcosLib.get_last_error()}"
         read_back = {inst: {name: getattr(sim, getters[kind])(f"{inst}::{name}")
                             for name, kind in names.items()}

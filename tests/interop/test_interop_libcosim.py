@@ -120,7 +120,7 @@ def run_archive(archive, parameters: dict, steps: int) -> tuple[dict, dict]:
     """libcosim execution of the .ssp `archive` as it is (its step from its
     com.opensimulationplatform annotation): `steps` steps, stopping early when a step fails.
 
-    parameters: {instance: [variable names]} to read back after the first step (the
+    parameters: {instance: {variable: SSV type}} to read back after the first step (the
     execution initializes on it). Returns ({instance: {name: value, or None when libcosim
     has no such variable}}, trajectory of every Real output with "controller." before a
     controller output whose name the plant has). For ic.isolated: a libcosim panic aborts

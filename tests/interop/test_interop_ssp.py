@@ -59,34 +59,25 @@ def test_master_reads_every_parameter(archives, name):
     ic.assert_read_back("master", name, ic.ssv_values(archives[name]), read_back)
 
 
-@pytest.mark.parametrize("name", scenario_names())
-def test_libcosim_runs_the_archive_as_is(archives, name):
-    libcosim = pytest.importorskip("test_interop_libcosim")
-    archive = archives[name]
-    expected = ic.ssv_values(archive)
-    scenario = load_scenario(archive)
-    steps = int(round((scenario.stop_time - scenario.start_time) / scenario.step_size))
-    read_back, trajectory = ic.isolated(libcosim.run_archive, str(archive),
-                                        {i: list(expected[i]) for i in ic.INSTANCES}, steps)
-    ic.assert_read_back("libcosim", name, expected, read_back)
-    ours, _ = master_run(archive)
-    assert_matches_master("libcosim", name, trajectory, ours, scenario.step_size)
+#: the engines' adapter modules, each with run_archive(archive, {instance: {variable: SSV
+#: type}}, steps) -> (read-back, trajectory)
+ENGINES = {"libcosim": "test_interop_libcosim", "ecos": "test_interop_ecos"}
 
 
 @pytest.mark.parametrize("name", scenario_names())
-def test_ecos_runs_the_archive_as_is(archives, name):
-    ecos = pytest.importorskip("test_interop_ecos")
+@pytest.mark.parametrize("engine", sorted(ENGINES))
+def test_engine_runs_the_archive_as_is(archives, engine, name):
+    module = pytest.importorskip(ENGINES[engine])
     archive = archives[name]
     expected = ic.ssv_values(archive)
     scenario = load_scenario(archive)
     steps = int(round((scenario.stop_time - scenario.start_time) / scenario.step_size))
     read_back, trajectory = ic.isolated(
-        ecos.run_archive, str(archive),
-        {i: {v: kind for v, (kind, _) in expected[i].items()} for i in ic.INSTANCES},
-        steps, scenario.step_size)
-    ic.assert_read_back("ecos", name, expected, read_back)
+        module.run_archive, str(archive),
+        {i: {v: kind for v, (kind, _) in expected[i].items()} for i in ic.INSTANCES}, steps)
+    ic.assert_read_back(engine, name, expected, read_back)
     ours, _ = master_run(archive)
-    assert_matches_master("ecos", name, trajectory, ours, scenario.step_size)
+    assert_matches_master(engine, name, trajectory, ours, scenario.step_size)
 
 
 @pytest.mark.parametrize("name", scenario_names())
