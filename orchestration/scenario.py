@@ -35,7 +35,7 @@ from pathlib import Path
 from fmpy.ssp.ssd import find_components, ns, read_ssd
 from lxml import etree
 
-from .ssp_archive import RESOURCES, SSD_FILE  # noqa: F401 (RESOURCES: the .ssv and FMU folder)
+from .ssp_archive import SSD_FILE
 
 SCENARIOS_DIR = Path(__file__).resolve().parent / "scenarios"
 

@@ -34,7 +34,8 @@ sys.path.insert(0, str(HERE.parents[1]))
 from fmpy import read_model_description  # noqa: E402
 
 from orchestration.fmus import fmu_path  # noqa: E402
-from orchestration.scenario import PARAMETER_SET, RESOURCES, ssd_name  # noqa: E402
+from orchestration.scenario import PARAMETER_SET, ssd_name  # noqa: E402
+from orchestration.ssp_archive import RESOURCES  # noqa: E402
 
 # the constants shared by the catalog
 ORBIT_RADIUS = 6.878137e6                       # m (500 km altitude)
