@@ -107,3 +107,30 @@ def test_maestro_multi_model(tmp_path):
     assert parameters["{AttitudeController}.controller.tau"] == 20.0
     assert multi_model["algorithm"] == {"type": "fixed-step", "size": 0.1}
     assert multi_model["endTime"] == pytest.approx(2000.05)
+
+
+def test_the_master_runs_an_archive_with_its_fmus(archives):
+    """load_scenario reads an .ssp: extracted into a folder that lives as long as the
+    Scenario, the master takes the archive's FMUs (their Enumerations declared Integer)."""
+    import gc
+
+    from orchestration import Master
+    from orchestration.scenario import load_scenario
+    scenario = load_scenario(archives["problem2-quaternion"])
+    folder = scenario.folder
+    assert scenario.name == "problem2-quaternion"
+    with Master(scenario) as master:
+        assert master.models["plant"].path == folder / "resources" / "SpacecraftPlant.fmu"
+        assert master.models["plant"].variables["parameterization"].type == "Integer"
+        result = master.run(stop_time=1.0)
+        assert master.read("plant", ["parameterization", "J[1,2]"]) == {
+            "parameterization": 2, "J[1,2]": 30.0}
+    assert len(result.values) == 2   # t = 0 and the last point, record interval 10
+    del scenario, master
+    gc.collect()
+    assert not folder.exists()
+
+
+def test_export_names_an_unknown_scenario(tmp_path, capsys):
+    assert main(["export", "problem3", "--out", str(tmp_path)]) == 1
+    assert "No shipped scenario 'problem3'" in capsys.readouterr().err
