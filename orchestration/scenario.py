@@ -2,10 +2,10 @@
 
 A scenario folder holds `SystemStructure.ssd` and, in resources/, the parameter sets
 (`.ssv`) its ParameterBindings name; an .ssp archive holds the same and the FMUs
-(orchestration/ssp_archive.py packs one, scenarios/make_scenarios.py says how the shipped
-files are written so that other tools read them). The structure (components, connectors, connections, parameter
-values) is read with FMPy's SSD reader, which validates the files against the SSP 1.0
-schemas; what it does not read (the description, DefaultExperiment and the master's
+(orchestration/ssp_archive.py packs one; scenarios/make_scenarios.py says how the shipped
+files are written so that other tools read them). The structure (components, connectors,
+connections, parameter values) is read with FMPy's SSD reader, which validates the files
+against the SSP 1.0 schemas; what it does not read (the description, DefaultExperiment and the master's
 options) is read here with lxml.
 
 The master's options are tool-specific data in DefaultExperiment:
@@ -38,7 +38,6 @@ from lxml import etree
 from .ssp_archive import SSD_FILE
 
 SCENARIOS_DIR = Path(__file__).resolve().parent / "scenarios"
-
 
 PARAMETER_SET = "scenario"
 """The name of the parameter set every shipped .ssv file belongs to (Ecos applies the
