@@ -5,8 +5,8 @@ A scenario folder holds `SystemStructure.ssd` and, in resources/, the parameter 
 (orchestration/ssp_archive.py packs one; scenarios/make_scenarios.py says how the shipped
 files are written so that other tools read them). The structure (components, connectors,
 connections, parameter values) is read with FMPy's SSD reader, which validates the files
-against the SSP 1.0 schemas; what it does not read (the description, DefaultExperiment and the master's
-options) is read here with lxml.
+against the SSP 1.0 schemas; what it does not read (the description, DefaultExperiment
+and the master's options) is read here with lxml.
 
 The master's options are tool-specific data in DefaultExperiment:
 
