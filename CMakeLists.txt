@@ -9,8 +9,9 @@ option(ATTITUDE_TESTS "build the C test harnesses (tests/c)" OFF)
 # the win64 cross build of cmake/win64_binaries.cmake: the FMU shared libraries, no FMUs
 option(ATTITUDE_FMU_BINARIES_ONLY "build only the FMU shared libraries, not the FMUs" OFF)
 
+# Python finds the headers in fmpy and packs the scenarios' .ssp archives (standard library only).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
 if(NOT FMI2_HEADERS_DIR)
-    find_package(Python3 COMPONENTS Interpreter REQUIRED)
     execute_process(
         COMMAND "${Python3_EXECUTABLE}" -c
                 "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))"
@@ -25,7 +26,6 @@ if(NOT EXISTS "${FMI2_HEADERS_DIR}/fmi2Functions.h")
 endif()
 # the FMUs' icons are drawn with matplotlib (scripts/draw_icon.py)
 if(NOT ATTITUDE_FMU_BINARIES_ONLY)
-    find_package(Python3 COMPONENTS Interpreter REQUIRED)
     execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import matplotlib"
                     RESULT_VARIABLE matplotlib_missing OUTPUT_QUIET ERROR_QUIET)
     if(matplotlib_missing)
@@ -215,6 +215,34 @@ add_fmu(AttitudeLoop TABLE ${SRC}/loop_fmu/loop_variables.c
         SOURCES ${PLANT_SOURCES} ${CONTROLLER_SOURCES} ${SRC}/loop_fmu/loop.c
         DOCUMENTATION ${SRC}/loop_fmu/documentation.html ${PLANT_DOCUMENTATION} ${CONTROLLER_DOCUMENTATION}
                       ${SINGULARITIES_DOCUMENTATION})
+
+# the .ssp archive of every shipped scenario: its folder (the source) with the FMUs'
+# integer-enumerations flavour, which every engine can set (orchestration/ssp_archive.py)
+if(NOT ATTITUDE_FMU_BINARIES_ONLY)
+    set(SCENARIOS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/orchestration/scenarios)
+    set(SSP_PACKER ${CMAKE_CURRENT_SOURCE_DIR}/orchestration/ssp_archive.py)
+    file(GLOB scenario_ssds CONFIGURE_DEPENDS ${SCENARIOS_DIR}/*/SystemStructure.ssd)
+    set(scenario_archives "")
+    foreach(ssd ${scenario_ssds})
+        get_filename_component(folder ${ssd} DIRECTORY)
+        get_filename_component(scenario ${folder} NAME)
+        file(GLOB scenario_resources CONFIGURE_DEPENDS ${folder}/resources/*)
+        set(archive ${FMU_OUTPUT_DIR}/ssp/${scenario}.ssp)
+        add_custom_command(
+            OUTPUT ${archive}
+            COMMAND ${Python3_EXECUTABLE} ${SSP_PACKER} --fmus ${FMU_OUTPUT_DIR}/integer-enumerations
+                    --out ${FMU_OUTPUT_DIR}/ssp ${folder}
+            DEPENDS ${ssd} ${scenario_resources} ${SSP_PACKER}
+                    ${FMU_OUTPUT_DIR}/integer-enumerations/SpacecraftPlant.fmu
+                    ${FMU_OUTPUT_DIR}/integer-enumerations/AttitudeController.fmu
+            COMMENT "Packing ${archive}"
+            VERBATIM)
+        list(APPEND scenario_archives ${archive})
+    endforeach()
+    add_custom_target(scenario_archives ALL DEPENDS ${scenario_archives})
+    add_dependencies(scenario_archives SpacecraftPlant_fmu AttitudeController_fmu)
+    install(FILES ${scenario_archives} DESTINATION orchestration/_fmus/ssp)
+endif()
 
 if(ATTITUDE_TESTS AND NOT ATTITUDE_FMU_BINARIES_ONLY)
     add_subdirectory(tests/c)

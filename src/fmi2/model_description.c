@@ -211,19 +211,26 @@ static void write_variable(FILE *out, const fmu_model_info *info, size_t vr, boo
     fputs("/>\n    </ScalarVariable>\n", out);
 }
 
-static bool is_known(const fmu_variable *v)
+/* Whether `known` is a known that `unknown` depends on: an input or a state of
+ * the groups it depends on directly; in Initialization Mode, where the states
+ * are themselves calculated, the inputs of those groups and every parameter
+ * (initial="exact", from which the initial state is computed). */
+static bool depends_on(const fmu_variable *unknown, const fmu_variable *known, bool initialization)
 {
-    return v->causality == FMU_INPUT || v->role == FMU_STATE;
+    if (initialization && known->causality == FMU_PARAMETER) return true;
+    const bool in_group = (known->group & unknown->depends_on) != 0;
+    return in_group && (known->causality == FMU_INPUT || (!initialization && known->role == FMU_STATE));
 }
 
-/* <Unknown index=".." dependencies="the knowns (inputs, states) of the groups it depends on"/> */
-static void write_unknown(FILE *out, const fmu_model_info *info, size_t i)
+/* <Unknown index=".." dependencies=".."/>, every dependency listed: an absent
+ * attribute means "every known", every input included, which importers read as
+ * an algebraic loop (OMSimulator did). */
+static void write_unknown(FILE *out, const fmu_model_info *info, size_t i, bool initialization)
 {
     fprintf(out, "      <Unknown index=\"%zu\" dependencies=\"", i + 1);
     const char *separator = "";
     for (size_t j = 0; j < info->n_variables; j++) {
-        const fmu_variable *known = &info->variables[j];
-        if (is_known(known) && (known->group & info->variables[i].depends_on)) {
+        if (depends_on(&info->variables[i], &info->variables[j], initialization)) {
             fprintf(out, "%s%zu", separator, j + 1);
             separator = " ";
         }
@@ -231,14 +238,14 @@ static void write_unknown(FILE *out, const fmu_model_info *info, size_t i)
     fputs("\"/>\n", out);
 }
 
-/* Outputs and derivatives list the knowns they depend on directly; initial
- * unknowns (the outputs, the states and the derivatives, all calculated)
- * depend on every known, which an absent attribute says. */
+/* Outputs and derivatives list the knowns they depend on directly; the initial
+ * unknowns (the outputs, the states and the derivatives, all calculated) the
+ * knowns of Initialization Mode they depend on. */
 static void write_structure(FILE *out, const fmu_model_info *info)
 {
     fputs("  <ModelStructure>\n    <Outputs>\n", out);
     for (size_t i = 0; i < info->n_variables; i++) {
-        if (info->variables[i].causality == FMU_OUTPUT) write_unknown(out, info, i);
+        if (info->variables[i].causality == FMU_OUTPUT) write_unknown(out, info, i, false);
     }
     fputs("    </Outputs>\n", out);
     bool has_states = false;
@@ -246,14 +253,14 @@ static void write_structure(FILE *out, const fmu_model_info *info)
     if (has_states) {
         fputs("    <Derivatives>\n", out);
         for (size_t i = 0; i < info->n_variables; i++) {
-            if (info->variables[i].role == FMU_DERIVATIVE) write_unknown(out, info, i);
+            if (info->variables[i].role == FMU_DERIVATIVE) write_unknown(out, info, i, false);
         }
         fputs("    </Derivatives>\n", out);
     }
     fputs("    <InitialUnknowns>\n", out);
     for (size_t i = 0; i < info->n_variables; i++) {
         const fmu_variable *v = &info->variables[i];
-        if (v->causality == FMU_OUTPUT || v->role != FMU_ALGEBRAIC) fprintf(out, "      <Unknown index=\"%zu\"/>\n", i + 1);
+        if (v->causality == FMU_OUTPUT || v->role != FMU_ALGEBRAIC) write_unknown(out, info, i, true);
     }
     fputs("    </InitialUnknowns>\n  </ModelStructure>\n", out);
 }
