@@ -1,13 +1,32 @@
 """Co-simulation of the SpacecraftPlant and AttitudeController FMUs (Volosov & Shevchenko
 2021): scenarios as SSP folders, a fixed-step FMI 2.0 master, results, figures and a CLI.
 
-    from orchestration import simulate
-    result = simulate("paper-tracking", parameters={"controller.tau": 0.2})
+    from orchestration import simulate, SimulationStopped
+    try:
+        result = simulate("paper-tracking", parameters={"controller.tau": 0.2})
+    except SimulationStopped as stopped:    # an FMU refused a step (fmi2Discard, fmi2Error)
+        result = stopped.result             # the result up to the last point reached
     result.values["Phi[1]"]
+
+The names below are imported on first use, so that the command line starts without
+loading NumPy and FMPy where it does not need them (`attitude-fmu list`, `--help`).
 """
 
-from .master import Master, ParameterError, Result, SetupError, SimulationStopped, simulate
-from .scenario import load_scenario, scenario_names
+from importlib import import_module
 
-__all__ = ["Master", "ParameterError", "Result", "SetupError", "SimulationStopped",
-           "load_scenario", "scenario_names", "simulate"]
+_EXPORTS = {"Master": "master", "ParameterError": "master", "Result": "master",
+            "SetupError": "master", "SimulationStopped": "master", "simulate": "master",
+            "load_scenario": "scenario", "scenario_names": "scenario"}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(import_module(f".{module}", __name__), name)
+
+
+def __dir__():
+    return sorted(list(globals()) + __all__)

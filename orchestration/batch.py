@@ -20,8 +20,12 @@ worker processes with one thread each (N defaults to the number of cores) and st
 the end; scheduler="tcp://HOST:PORT" uses an existing cluster as it is. The FMU files and
 the scenario travel with the tasks (the workers need this package and fmpy, not the FMUs
 or the scenario folder); each worker process keeps one Master per scenario and thread.
-workers=0 runs in this process without Dask. The worker processes are spawned, so a script
-that starts a LocalCluster through run_batch needs the `if __name__ == "__main__":` guard.
+workers=0 runs in this process without Dask. The default, workers=None, times the first
+run in this process and goes on serially when the whole batch would take less than
+SERIAL_BELOW_S (a local cluster costs more than it saves below that: bench/bench_startup.py
+measures the break-even), else starts the cluster for the other runs; BatchResult.how
+says which and why. The worker processes are spawned, so a script that starts a
+LocalCluster through run_batch needs the `if __name__ == "__main__":` guard.
 
 Metrics of a run (of its recorded points, so of every record_interval-th communication
 point and the last one; use record_interval=1 for every point):
@@ -83,6 +87,14 @@ METRIC_COLUMNS = ("final_time_s", "initial_error_deg", "final_error_deg", "peak_
 
 CHUNKS_PER_THREAD = 20      # default Dask tasks per worker thread of a batch
 
+# A batch whose serial run time (estimated from its first run) is below this runs
+# serially by default: a 2-worker LocalCluster costs 2-3 s to start and stop on a 2-core
+# machine and gives 1.5-1.8x, so it pays off from about 6 s of serial work
+# (bench/bench_startup.py measures the break-even).
+SERIAL_BELOW_S = 6.0
+
+LAW_TARGETS = {1: "Phi_target", 2: "Lambda_target", 3: "q_target", 4: "sigma_target"}
+
 LYAPUNOV_FLOOR = 1e-16      # V_c below this fraction of its maximum is not used
 LYAPUNOV_LAWS = (1, 3, 4)   # EulerKrylov312, Rodrigues, ModifiedRodrigues
 
@@ -128,7 +140,7 @@ class BatchResult:
     rows: one dict per finished run, keys among columns; parameter_columns: the parameter
     and factor columns (what the plots scatter against); interrupted: stopped by Ctrl-C,
     rows then holds only the finished runs; wall_time (s); workers: the worker count (0:
-    serial in this process).
+    serial in this process); how: where the runs went and, when chosen by default, why.
     """
     scenario: str
     rows: list
@@ -139,6 +151,7 @@ class BatchResult:
     interrupted: bool
     wall_time: float
     workers: int
+    how: str = ""
 
     def counts(self):
         """{status: number of rows}."""
@@ -182,7 +195,20 @@ def parse_vary(text):
             raise ValueError(f"--vary {text!r}: COUNT must be at least 1, START and STOP "
                              "finite.")
         return name, [float(v) for v in np.linspace(start, stop, count)]
-    return name, [v.strip() for v in values.split(",") if v.strip()]
+    items = [v.strip() for v in values.split(",") if v.strip()]
+    for item in items:
+        if not (_is_number(item) or item.isidentifier()):
+            raise ValueError(f"--vary {text!r}: {item!r} is neither a number nor a name; a "
+                             "range is START:STOP:COUNT, e.g. controller.tau=0.2:2:10.")
+    return name, items
+
+
+def _is_number(text):
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def sweep_specs(vary, fixed=None):
@@ -325,6 +351,36 @@ def _resolved(master, overrides, component, variable):
     else:
         value = model.variables[variable].start
     return convert(model, component, variable, value)
+
+
+def unmatched_law_targets(master, specs):
+    """Warnings, one per law, about runs whose controller.law reads a target that neither
+    the scenario nor the run sets (so it is the FMU's default, no rotation), while the
+    scenario's target is that of another law: e.g. a sweep over controller.law of a
+    scenario written for EulerKrylov312 with its Phi_target. Runs that track the program
+    (controller.program = true, Φ_S(t) in any law) read no constant target."""
+    controller = master.scenario.component("controller").parameters
+    given = {f"controller.{name}" for name in controller}
+    warned = {}
+    for spec in specs:
+        if _resolved(master, spec.parameters, "controller", "program"):
+            continue
+        law = _resolved(master, spec.parameters, "controller", "law")
+        target = LAW_TARGETS[law]
+        named = given | set(spec.parameters)
+        if any(n.startswith(f"controller.{target}[") for n in named):
+            continue
+        others = sorted({LAW_TARGETS[x] for x in LAW_TARGETS
+                         if x != law and any(n.startswith(f"controller.{LAW_TARGETS[x]}[")
+                                             for n in named)})
+        if others and law not in warned:
+            items = master.models["controller"].variables["law"].declaredType.items
+            item = next(i.name for i in items if int(i.value) == law)
+            warned[law] = (f"controller.law = {item}: its target controller.{target} is set "
+                           f"neither by the scenario nor by --set, so those runs aim at the "
+                           f"default (no rotation), not at the scenario's "
+                           f"{', '.join(others)}; set it, e.g. --set controller.{target}[1]=...")
+    return list(warned.values())
 
 
 def check_names(master, names):
@@ -527,9 +583,11 @@ def run_batch(scenario, specs, options=None, workers=None, scheduler=None, progr
               chunk_size=None):
     """Run `specs` (RunSpecs) of `scenario` and return a BatchResult.
 
-    options: a RunOptions; workers: the LocalCluster's worker processes (default: the
-    number of cores; 0: serially in this process, no Dask); scheduler: "tcp://HOST:PORT" of
-    an existing Dask cluster, used as it is (workers is then ignored); progress: called as
+    options: a RunOptions; workers: the LocalCluster's worker processes (0: serially in
+    this process, no Dask; None, the default: serially when the batch is short, see
+    SERIAL_BELOW_S, else one per core); scheduler: "tcp://HOST:PORT" of an existing Dask
+    cluster, used as it is (workers is then ignored; SchedulerUnreachable when it cannot be
+    reached within Dask's connect timeout); progress: called as
     progress(rows done, runs, row) after each run (on Dask: as each task's rows come back);
     chunk_size: runs per Dask task (default: as many as make about CHUNKS_PER_THREAD tasks
     per worker thread, which keeps Dask's per-task cost, a few ms, small against the runs
@@ -554,26 +612,38 @@ def run_batch(scenario, specs, options=None, workers=None, scheduler=None, progr
         if progress is not None:
             progress(len(rows), len(specs), row)
 
-    if scheduler is None and workers == 0:
-        with Master(scenario) as master:
-            check_names(master, parameter_names)
-            try:
-                for spec in specs:
+    serial = scheduler is None and workers in (0, None)
+    how, n_workers, remaining = "serially (workers = 0)", 0, specs
+    with Master(scenario) as master:
+        check_names(master, parameter_names)
+        try:
+            if serial and workers is None and specs:
+                first = _time.perf_counter()
+                done(run_row(master, specs[0], options))
+                estimate = (_time.perf_counter() - first) * len(specs)
+                remaining = specs[1:]
+                serial = estimate < SERIAL_BELOW_S
+                if serial:
+                    how = (f"serially: about {estimate:.2g} s of runs, below the "
+                           f"{SERIAL_BELOW_S:g} s from which a local Dask cluster pays for "
+                           "its start (--workers N starts one)")
+            if serial:
+                for spec in remaining:
                     done(run_row(master, spec, options))
-            except KeyboardInterrupt:
-                interrupted = True
-        n_workers = 0
-    else:
-        with Master(scenario) as master:
-            check_names(master, parameter_names)
-            payload = _payload(master)
-        interrupted, n_workers = _run_on_dask(payload, specs, options, workers, scheduler,
+        except KeyboardInterrupt:
+            interrupted = True
+        payload = None if serial or interrupted else _payload(master)
+    if payload is not None:
+        interrupted, n_workers = _run_on_dask(payload, remaining, options, workers, scheduler,
                                               chunk_size, done)
+        how = (f"on the Dask cluster at {scheduler}" if scheduler else
+               f"on a local Dask cluster of {n_workers} worker{'s' * (n_workers != 1)}")
     rows.sort(key=lambda r: r["run"])
     return BatchResult(
         scenario=scenario.name, rows=rows, columns=row_columns(parameter_names, factor_names),
         parameter_columns=parameter_names, factor_columns=factor_names, runs=len(specs),
-        interrupted=interrupted, wall_time=_time.perf_counter() - started, workers=n_workers)
+        interrupted=interrupted, wall_time=_time.perf_counter() - started, workers=n_workers,
+        how=how)
 
 
 def _run_on_dask(payload, specs, options, workers, scheduler, chunk_size, done):
@@ -599,7 +669,7 @@ def _run_on_dask(payload, specs, options, workers, scheduler, chunk_size, done):
             signal.signal(signal.SIGINT, previous)
         client = Client(cluster)
     else:
-        client = Client(scheduler)
+        client = _connect(Client, scheduler)
     interrupted = False
     futures = []
     try:
@@ -635,6 +705,27 @@ def _run_on_dask(payload, specs, options, workers, scheduler, chunk_size, done):
         except KeyboardInterrupt:
             interrupted = True
     return interrupted, n_workers
+
+
+class SchedulerUnreachable(ConnectionError):
+    """The Dask scheduler given to run_batch does not answer."""
+
+
+def _connect(Client, address):
+    """A Client of the scheduler at `address`; SchedulerUnreachable, in one line naming the
+    address and Dask's connect timeout, when it cannot be reached."""
+    import dask
+
+    timeout = dask.config.get("distributed.comm.timeouts.connect")
+    try:
+        return Client(address, timeout=timeout)
+    except (OSError, TimeoutError) as error:
+        raise SchedulerUnreachable(
+            f"--scheduler {address}: no Dask scheduler answered within {timeout} (Dask's "
+            "distributed.comm.timeouts.connect, e.g. DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT"
+            f"=30s): {type(error).__name__}") from None
+    except ValueError as error:     # not an address Dask understands
+        raise SchedulerUnreachable(f"--scheduler {address}: {error}") from None
 
 
 def row_columns(parameter_names, factor_names):

@@ -21,10 +21,9 @@ import sys
 import time
 from pathlib import Path
 
-from .batch import (STATUSES, MonteCarloRanges, RunOptions, default_workers, montecarlo_specs,
-                    parse_range, parse_vary, run_batch, sweep_specs, write_csv, write_parquet)
-from .master import parse_assignment
-from .scenario import ORDERINGS, load_scenario
+from .arguments import (check_experiment, counting_number, natural_number, parsed_by,
+                        positive_float)
+from .scenario import ORDERINGS
 
 EXIT_INTERRUPTED = 130
 PROGRESS_MODES = ("auto", "bar", "lines", "none")
@@ -47,12 +46,13 @@ def add_batch_commands(subparsers):
     sweep.add_argument("scenario", metavar="SCENARIO",
                        help="a scenario name (see 'list') or a folder holding SystemStructure.ssd")
     sweep.add_argument("--vary", action="append", required=True, default=None,
+                       type=parsed_by(_vary),
                        metavar="COMPONENT.VARIABLE=START:STOP:COUNT",
                        help="COUNT values evenly spaced from START to STOP (SI units, "
                             "radians), or =A,B,C for a list (e.g. enumeration items); repeat "
                             "for a grid")
     _common_options(sweep)
-    sweep.set_defaults(command=_sweep)
+    sweep.set_defaults(command=_sweep, parser=sweep)
 
     mc = subparsers.add_parser(
         "montecarlo", help="run a scenario from random starts and parameters",
@@ -65,45 +65,48 @@ def add_batch_commands(subparsers):
                "batch cannot start.")
     mc.add_argument("scenario", metavar="SCENARIO",
                     help="a scenario name (see 'list') or a folder holding SystemStructure.ssd")
-    mc.add_argument("--runs", type=int, required=True, metavar="N", help="number of runs")
-    mc.add_argument("--seed", type=int, required=True, metavar="S",
+    mc.add_argument("--runs", type=counting_number, required=True, metavar="N",
+                    help="number of runs")
+    mc.add_argument("--seed", type=natural_number, required=True, metavar="S",
                     help="seed of the draws (a whole number >= 0)")
     mc.add_argument("--attitude", choices=("uniform", "scenario"), default="uniform",
                     help="start attitude: uniform on SO(3) relative to the reference frame, "
                          "in the plant's parameter set (default), or the scenario's")
-    mc.add_argument("--omega", default="-0.01:0.01", metavar="LO:HI",
+    mc.add_argument("--omega", default="-0.01:0.01", type=parsed_by(_omega), metavar="LO:HI",
                     help="each axis of plant.omega_start uniform in [LO, HI] rad/s "
                          "(default -0.01:0.01); 'none' keeps the scenario's")
-    mc.add_argument("--tau", default="none", metavar="LO:HI",
+    mc.add_argument("--tau", default="none", type=parsed_by(_tau), metavar="LO:HI",
                     help="controller.tau uniform in [LO, HI] s (default none: the "
                          "scenario's)")
-    mc.add_argument("--inertia-error", default="0.1", metavar="E",
+    mc.add_argument("--inertia-error", default="0.1", type=parsed_by(_inertia_error),
+                    metavar="E",
                     help="each element of the controller's J times (1 + ε), ε uniform in "
                          "[-E, E], symmetric (default 0.1); 'none' keeps the scenario's")
     _common_options(mc)
-    mc.set_defaults(command=_montecarlo)
+    mc.set_defaults(command=_montecarlo, parser=mc)
 
 
 def _common_options(parser):
     parser.add_argument("--set", action="append", default=[], metavar="COMPONENT.VARIABLE=VALUE",
                         help="override a parameter of every run (SI units); may be repeated")
-    parser.add_argument("--step", type=float, metavar="H",
+    parser.add_argument("--step", type=positive_float, metavar="H",
                         help="communication step in s (default: the scenario's)")
-    parser.add_argument("--stop", type=float, metavar="T",
+    parser.add_argument("--stop", type=positive_float, metavar="T",
                         help="stop time in s (default: the scenario's)")
     parser.add_argument("--ordering", choices=ORDERINGS,
                         help="exchange order (default: the scenario's)")
-    parser.add_argument("--record-interval", type=int, metavar="N",
+    parser.add_argument("--record-interval", type=counting_number, metavar="N",
                         help="record every N-th communication point, which the metrics are "
                              "computed from (default: the scenario's)")
-    parser.add_argument("--workers", type=int, metavar="N",
-                        help=f"worker processes of the local Dask cluster, one thread each "
-                             f"(default: the number of cores, here {default_workers()}); 0 "
-                             "runs serially in this process")
+    parser.add_argument("--workers", type=natural_number, metavar="N",
+                        help="worker processes of the local Dask cluster, one thread each; 0 "
+                             "runs serially in this process (default: serially when the "
+                             "batch is short enough that a cluster would not pay for its "
+                             "start, else one worker per core)")
     parser.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                         help="use this running Dask cluster as it is instead of a local one "
                              "(its workers need this package and fmpy; the FMUs are sent)")
-    parser.add_argument("--chunk-size", type=int, metavar="N",
+    parser.add_argument("--chunk-size", type=counting_number, metavar="N",
                         help="runs per Dask task (default: about 20 tasks per worker)")
     parser.add_argument("--out", type=Path, metavar="DIR",
                         help="output folder (default: results/<scenario>-<command>)")
@@ -114,21 +117,22 @@ def _common_options(parser):
 
 
 def _sweep(arguments):
+    from .batch import sweep_specs
+    from .master import parse_assignment
+
     fixed = dict(parse_assignment(text) for text in arguments.set)
-    vary = [parse_vary(text) for text in arguments.vary]
-    specs = sweep_specs(vary, fixed)
-    return _run(arguments, "sweep", specs, {"vary": arguments.vary})
+    specs = sweep_specs(arguments.vary, fixed)
+    return _run(arguments, "sweep", specs, {"vary": dict(arguments.vary)})
 
 
 def _montecarlo(arguments):
+    from .batch import MonteCarloRanges, montecarlo_specs
+    from .master import parse_assignment
+    from .scenario import load_scenario
+
     fixed = dict(parse_assignment(text) for text in arguments.set)
-    ranges = MonteCarloRanges(
-        attitude=arguments.attitude == "uniform",
-        omega=_optional(arguments.omega, lambda t: parse_range(t, "--omega")),
-        tau=_optional(arguments.tau, lambda t: parse_range(t, "--tau")),
-        inertia_error=_optional(arguments.inertia_error, _fraction))
-    if ranges.tau is not None and ranges.tau[0] <= 0:
-        raise ValueError(f"--tau {arguments.tau!r}: τ must be > 0.")
+    ranges = MonteCarloRanges(attitude=arguments.attitude == "uniform", omega=arguments.omega,
+                              tau=arguments.tau, inertia_error=arguments.inertia_error)
     scenario = load_scenario(arguments.scenario)
     specs = montecarlo_specs(scenario, arguments.runs, arguments.seed, ranges, fixed)
     return _run(arguments, "montecarlo", specs,
@@ -138,7 +142,16 @@ def _montecarlo(arguments):
 
 
 def _run(arguments, command, specs, described, scenario=None):
+    from .batch import (STATUSES, RunOptions, run_batch, unmatched_law_targets, write_csv,
+                        write_parquet)
+    from .master import Master
+    from .scenario import load_scenario
+
     scenario = scenario or load_scenario(arguments.scenario)
+    check_experiment(scenario, arguments.step, arguments.stop)
+    with Master(scenario) as master:
+        for warning in unmatched_law_targets(master, specs):
+            print(f"warning: {warning}", file=sys.stderr)
     options = RunOptions(step_size=arguments.step, stop_time=arguments.stop,
                          ordering=arguments.ordering, record_interval=arguments.record_interval)
     out = arguments.out or Path("results") / f"{scenario.name}-{command}"
@@ -166,16 +179,22 @@ def _run(arguments, command, specs, described, scenario=None):
         "date": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
     (out / "batch.json").write_text(json.dumps(metadata, indent=1) + "\n", encoding="utf-8")
     written.append(out / "batch.json")
-    if not arguments.no_plots and batch.rows:
+    no_figures = None
+    if arguments.no_plots:
+        pass
+    elif counts["ok"] == 0:
+        no_figures = (f"no figures: no run completed ({counts['discard']} discard, "
+                      f"{counts['error']} error); runs.csv gives each run's reason")
+    else:
         from .batch_plots import plot_batch
         written += plot_batch(batch, out, title=f"{scenario.name} {command}")
 
-    where = (f"on {batch.workers} worker{'s' if batch.workers != 1 else ''}"
-             if batch.workers else "serially")
     rate = len(batch.rows) / batch.wall_time if batch.wall_time > 0 else math.inf
     print(f"{scenario.name} {command}: {len(batch.rows)} of {batch.runs} runs "
           f"({', '.join(f'{counts[s]} {s}' for s in STATUSES)}) in {batch.wall_time:.2f} s "
-          f"{where} ({rate:.3g} runs/s)")
+          f"{batch.how} ({rate:.3g} runs/s)")
+    if no_figures:
+        print(no_figures)
     if batch.interrupted:
         print(f"interrupted: {batch.runs - len(batch.rows)} runs not done")
     for path in written:
@@ -197,6 +216,7 @@ class Progress:
         if mode == "auto":
             mode = "bar" if sys.stderr.isatty() else "lines"
         self.mode, self.description, self.total = mode, description, total
+        from .batch import STATUSES
         self.counts = dict.fromkeys(STATUSES, 0)
         self.started = time.perf_counter()
         self.last_line, self.last_done = self.started, 0
@@ -235,11 +255,30 @@ class Progress:
             self.bar.close()
 
 
-def _optional(text, parse):
-    return None if str(text).strip().lower() == "none" else parse(text)
+def _vary(text):
+    from .batch import parse_vary
+    return parse_vary(text)
 
 
-def _fraction(text):
+def _omega(text):
+    return _optional_range(text, "--omega")
+
+
+def _tau(text):
+    interval = _optional_range(text, "--tau")
+    if interval is not None and interval[0] <= 0:
+        raise ValueError(f"--tau {text!r}: τ must be > 0.")
+    return interval
+
+
+def _optional_range(text, what):
+    from .batch import parse_range
+    return None if _is_none(text) else parse_range(text, what)
+
+
+def _inertia_error(text):
+    if _is_none(text):
+        return None
     try:
         value = float(text)
     except ValueError:
@@ -247,3 +286,7 @@ def _fraction(text):
     if not (0.0 <= value < 1.0):
         raise ValueError(f"--inertia-error {text!r}: expected 0 <= E < 1.")
     return value
+
+
+def _is_none(text):
+    return str(text).strip().lower() == "none"

@@ -1,33 +1,56 @@
-"""The command line: attitude-fmu (or python -m orchestration) list | run | compare."""
+"""The command line: attitude-fmu (or python -m orchestration) list | run | compare | sweep |
+montecarlo.
+
+The modules a command needs (NumPy, FMPy, matplotlib, Dask) are imported by that command,
+so that `list` and `--help` start in a fraction of a second.
+
+Exit status, every command: 0 done; 1 nothing written (bad parameters, scenario or FMUs;
+for compare: a signal leaves its tolerance); 2 a bad option, found before anything runs
+(argparse's status); 3 run: an FMU stopped the run early, the result up to there is
+written; 4 compare: the files cannot be compared (not CSV files of numbers, a signal
+missing, a time range not covered); 130 sweep, montecarlo: Ctrl-C, the finished runs are
+written.
+"""
 
 import argparse
 import sys
 import time
 from pathlib import Path
 
-from fmpy.util import write_csv
-from tqdm import tqdm
-
+from .arguments import (UsageError, attach_negative_values, check_experiment, counting_number,
+                        positive_float)
 from .batch_cli import add_batch_commands
-from .compare import compare_files
-from .master import Master, SetupError, SimulationStopped, parse_assignment
-from .metrics import SETTLING_FRACTION, summarize
-from .plots import plot_result
-from .scenario import ORDERINGS, load_scenario, scenario_names
+from .scenario import ORDERINGS, scenario_description, scenario_names
 
-EXIT_FAILED = 1     # nothing written: bad arguments, parameters or FMUs, or a failed comparison
-EXIT_STOPPED = 3    # an FMU stopped the run early; the result up to there is written
+EXIT_FAILED = 1         # nothing written: bad parameters or FMUs, or a failed comparison
+EXIT_USAGE = 2          # a bad option (argparse's own status)
+EXIT_STOPPED = 3        # an FMU stopped the run early; the result up to there is written
+EXIT_INCOMPARABLE = 4   # compare: the two files cannot be compared
 
 
 def main(argv=None):
     """Run the command line with `argv` (default sys.argv[1:]); returns the exit status."""
     parser = _parser()
-    arguments = parser.parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    arguments = parser.parse_args(attach_negative_values(argv))
     try:
         return arguments.command(arguments)
-    except (FileNotFoundError, ValueError, SetupError) as error:  # ParameterError is a ValueError
+    except UsageError as error:
+        arguments.parser.error(str(error))      # prints the usage, exits with status 2
+    except Exception as error:
+        if not _expected(error):
+            raise
         print(f"error: {error}", file=sys.stderr)
         return EXIT_FAILED
+
+
+def _expected(error):
+    """Whether `error` is a failure the command line reports in one line: a missing file, a
+    bad value (ParameterError is a ValueError), an FMU that fails to start, an unreachable
+    Dask scheduler."""
+    from .batch import SchedulerUnreachable
+    from .master import SetupError
+    return isinstance(error, (FileNotFoundError, ValueError, SetupError, SchedulerUnreachable))
 
 
 def _parser():
@@ -40,7 +63,7 @@ def _parser():
     listing = commands.add_parser("list", help="list the scenarios",
                                   description="List the shipped scenarios with a one-line "
                                               "description each.")
-    listing.set_defaults(command=_list)
+    listing.set_defaults(command=_list, parser=listing)
 
     run = commands.add_parser(
         "run", help="run a scenario, write its CSV and figures",
@@ -49,32 +72,38 @@ def _parser():
                     "(PNG) and print a summary.",
         epilog=f"Exit status: 0 when the run completes, {EXIT_STOPPED} when an FMU stops it "
                f"early (fmi2Discard or fmi2Error; the result up to there is written), "
-               f"{EXIT_FAILED} when it cannot start.")
+               f"{EXIT_FAILED} when it cannot start (bad parameters or FMUs), {EXIT_USAGE} "
+               "for a bad option.")
     run.add_argument("scenario", metavar="SCENARIO",
                      help="a scenario name (see 'list') or a folder holding SystemStructure.ssd")
-    run.add_argument("--step", type=float, metavar="H",
+    run.add_argument("--step", type=positive_float, metavar="H",
                      help="communication step in s (default: the scenario's)")
-    run.add_argument("--stop", type=float, metavar="T",
-                     help="stop time in s (default: the scenario's)")
+    run.add_argument("--stop", type=positive_float, metavar="T",
+                     help="stop time in s, a whole number of steps after the start "
+                          "(default: the scenario's)")
     run.add_argument("--set", action="append", default=[], metavar="COMPONENT.VARIABLE=VALUE",
                      help="override a parameter in SI units (radians), e.g. controller.tau=0.2 "
                           "or plant.referenceFrame=inertial; may be repeated")
     run.add_argument("--ordering", choices=ORDERINGS,
                      help="order of the exchange at each communication point (default: the "
                           "scenario's, gauss-seidel)")
-    run.add_argument("--record-interval", type=int, metavar="N",
+    run.add_argument("--record-interval", type=counting_number, metavar="N",
                      help="record every N-th communication point (default: the scenario's)")
     run.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                      help="folder for the CSV and the figures (default: results)")
-    run.set_defaults(command=_run)
+    run.add_argument("--no-plots", action="store_true",
+                     help="write the CSV and the summary only (no matplotlib: starts faster)")
+    run.set_defaults(command=_run, parser=run)
 
     compare = commands.add_parser(
         "compare", help="compare a result CSV with a reference CSV",
         description="Interpolate RESULT onto the times of REFERENCE and check every signal "
                     "(or only --columns) against |result - reference| <= atol + rtol*|reference|. "
                     "Names each signal that leaves its tolerance with its worst time and value.",
-        epilog=f"Exit status: 0 when every signal is within its tolerance, {EXIT_FAILED} "
-               "otherwise.")
+        epilog=f"Exit status: 0 when every signal is within its tolerance, {EXIT_FAILED} when "
+               f"one is not, {EXIT_INCOMPARABLE} when the files cannot be compared (not CSV "
+               "files of numbers with a header, a signal missing from either, the result "
+               f"not covering the reference's time span), {EXIT_USAGE} for a bad option.")
     compare.add_argument("result", type=Path, metavar="RESULT.csv")
     compare.add_argument("reference", type=Path, metavar="REFERENCE.csv")
     compare.add_argument("--rtol", type=float, default=1e-6,
@@ -83,7 +112,7 @@ def _parser():
                          help="absolute tolerance (default 1e-9)")
     compare.add_argument("--columns", nargs="+", metavar="NAME",
                          help="the signals to compare (default: every signal of the reference)")
-    compare.set_defaults(command=_compare)
+    compare.set_defaults(command=_compare, parser=compare)
     add_batch_commands(commands)
     return parser
 
@@ -92,13 +121,21 @@ def _list(arguments):
     names = scenario_names()
     width = max(map(len, names))
     for name in names:
-        print(f"{name:<{width}}  {load_scenario(name).description}")
+        print(f"{name:<{width}}  {scenario_description(name)}")
     return 0
 
 
 def _run(arguments):
+    from fmpy.util import write_csv
+    from tqdm import tqdm
+
+    from .master import Master, SimulationStopped, parse_assignment
+    from .metrics import SETTLING_FRACTION, summarize
+    from .scenario import load_scenario
+
     overrides = dict(parse_assignment(text) for text in arguments.set)
     scenario = load_scenario(arguments.scenario)
+    check_experiment(scenario, arguments.step, arguments.stop)
     with Master(scenario) as master:
         bar = tqdm(unit="step", disable=not sys.stderr.isatty(), leave=False, desc=scenario.name)
 
@@ -129,7 +166,11 @@ def _run(arguments):
         print(f"stopped early: {stop.reason}")
     if len(result.values) == 0:
         return EXIT_STOPPED
-    for path in [csv] + plot_result(result, arguments.out):
+    figures = []
+    if not arguments.no_plots:
+        from .plots import plot_result
+        figures = plot_result(result, arguments.out)
+    for path in [csv] + figures:
         print(f"  wrote {path}")
     summary = summarize(result.values)
     settling = ("not settled" if summary.settling_time is None
@@ -144,8 +185,14 @@ def _run(arguments):
 
 
 def _compare(arguments):
-    names, deviations = compare_files(arguments.result, arguments.reference,
-                                      arguments.rtol, arguments.atol, arguments.columns)
+    from .compare import CompareError, compare_files
+
+    try:
+        names, deviations = compare_files(arguments.result, arguments.reference,
+                                          arguments.rtol, arguments.atol, arguments.columns)
+    except CompareError as error:
+        print(f"error: cannot compare: {error}", file=sys.stderr)
+        return EXIT_INCOMPARABLE
     for deviation in deviations:
         print(deviation)
     print(f"{len(names) - len(deviations)} of {len(names)} signals within rtol = "

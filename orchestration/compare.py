@@ -4,12 +4,18 @@ Both files follow FMPy's CSV conventions (a first column "time", quoted names; s
 fmpy.util.read_csv). The result is interpolated linearly onto the reference's times; a
 signal passes where |result − reference| ≤ atol + rtol·|reference| at every reference time.
 A signal's worst point is where that ratio of deviation to tolerance is largest.
+CompareError: the files cannot be compared at all (the command line's exit status 4).
 """
 
 from dataclasses import dataclass
 
 import numpy as np
 from fmpy.util import read_csv
+
+
+class CompareError(ValueError):
+    """The files cannot be compared: not CSV files of numbers with a header line whose first
+    column is "time", a signal missing from either, a time span not covered."""
 
 
 @dataclass
@@ -29,23 +35,36 @@ class Deviation:
 
 def compare_files(result_file, reference_file, rtol=1e-6, atol=1e-9, columns=None):
     """Compare two CSV files; see compare."""
-    return compare(read_csv(result_file), read_csv(reference_file), rtol, atol, columns)
+    return compare(_read(result_file), _read(reference_file), rtol, atol, columns)
+
+
+def _read(path):
+    try:
+        values = read_csv(path)
+    except FileNotFoundError:
+        raise CompareError(f"{path}: no such file.") from None
+    except (ValueError, IndexError) as error:
+        raise CompareError(f"{path}: not a CSV file of numbers with a header line ({error}).") from None
+    if values.dtype.names is None or values.dtype.names[0] != "time" or values.size == 0:
+        raise CompareError(f'{path}: expected a header line whose first column is "time", '
+                           "then at least one row.")
+    return values.reshape(-1)
 
 
 def compare(result, reference, rtol=1e-6, atol=1e-9, columns=None):
     """The signals of `reference` (or only `columns`) that `result` does not match.
 
-    Returns (compared signal names, [Deviation]). Raises ValueError when a signal is missing
-    from either side or the result does not cover the reference's time span.
+    Returns (compared signal names, [Deviation]). Raises CompareError when a signal is
+    missing from either side or the result does not cover the reference's time span.
     """
     names = [n for n in reference.dtype.names if n != "time"] if columns is None else list(columns)
     for side, values in (("result", result), ("reference", reference)):
         missing = [n for n in names if n not in values.dtype.names]
         if missing:
-            raise ValueError(f"Not in the {side}: {', '.join(missing)}.")
+            raise CompareError(f"Not in the {side}: {', '.join(missing)}.")
     time, reference_time = result["time"], reference["time"]
     if reference_time[0] < time[0] or reference_time[-1] > time[-1]:
-        raise ValueError(f"The result covers {time[0]:g} s to {time[-1]:g} s, the reference "
+        raise CompareError(f"The result covers {time[0]:g} s to {time[-1]:g} s, the reference "
                          f"{reference_time[0]:g} s to {reference_time[-1]:g} s.")
     deviations = []
     for name in names:

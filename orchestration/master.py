@@ -39,6 +39,7 @@ the FMU, the function, the time and the FMU's log messages, and carries the resu
 to the last communication point reached.
 """
 
+import difflib
 import math
 import shutil
 from ctypes import POINTER, byref, c_double, c_int, c_size_t, c_void_p, cast
@@ -341,6 +342,9 @@ def step_count(start_time, stop_time, step_size):
     ValueError unless it is a positive whole number (to 1e-9 of a step)."""
     if not (step_size > 0 and math.isfinite(step_size)):
         raise ValueError(f"The communication step must be positive, not {step_size!r} s.")
+    if not stop_time > start_time:
+        raise ValueError(f"The stop time {stop_time:g} s is not after the start time "
+                         f"{start_time:g} s.")
     steps = (stop_time - start_time) / step_size
     n_steps = round(steps)
     if n_steps < 1 or abs(steps - n_steps) > 1e-9 * max(1.0, steps):
@@ -355,8 +359,15 @@ def split_name(qualified, components):
     component, _, variable = qualified.partition(".")
     if component not in components or not variable:
         raise ParameterError(f"{qualified}: expected <component>.<variable> with a "
-                             f"component among {', '.join(components)}.")
+                             f"component among {', '.join(components)}."
+                             + did_you_mean(component, components))
     return component, variable
+
+
+def did_you_mean(name, names):
+    """' Did you mean X?' naming the closest of `names` to a misspelt `name`, or ''."""
+    close = difflib.get_close_matches(name, list(names), n=1)
+    return f" Did you mean {close[0]}?" if close else ""
 
 
 def settable_variable(model, component, name):
@@ -364,8 +375,10 @@ def settable_variable(model, component, name):
     one of that name that can be set before initialization."""
     variable = model.variables.get(name)
     if variable is None:
+        settable = [v.name for v in model.description.modelVariables
+                    if v.causality in ("parameter", "input")]
         raise ParameterError(f"{component}.{name}: {model.description.modelName} has no "
-                             f"variable {name!r}.")
+                             f"variable {name!r}." + did_you_mean(name, settable))
     if not (variable.causality in ("parameter", "input") and variable.variability != "constant"
             and variable.initial in (None, "exact", "approx")):
         raise ParameterError(f"{component}.{name} is a {variable.variability} "

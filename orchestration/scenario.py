@@ -19,15 +19,15 @@ The master's options are tool-specific data in DefaultExperiment:
 
 stepSize is the communication step H in s, ordering is "gauss-seidel" or "jacobi",
 recordInterval records every n-th communication point.
+
+FMPy and lxml are imported by the functions that read the files, so that listing the
+scenarios (scenario_names, scenario_description) stays cheap.
 """
 
 import io
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
-
-from fmpy.ssp.ssd import find_components, ns, read_ssd
-from lxml import etree
 
 SCENARIOS_DIR = Path(__file__).resolve().parent / "scenarios"
 
@@ -98,6 +98,19 @@ def scenario_names():
 
 def load_scenario(name_or_folder):
     """Read a shipped scenario by name, or any unpacked SSP folder by path."""
+    return read_scenario(_folder_of(name_or_folder))
+
+
+def scenario_description(name_or_folder):
+    """The description of a scenario (the SSD's description attribute), read from the
+    SSD's root element alone."""
+    from lxml import etree
+    _, root = next(etree.iterparse(str(_folder_of(name_or_folder) / SSD_FILE),
+                                   events=("start",)))
+    return root.get("description", "")
+
+
+def _folder_of(name_or_folder):
     folder = Path(name_or_folder)
     if not (folder / SSD_FILE).is_file():
         if str(name_or_folder) not in scenario_names():
@@ -105,11 +118,14 @@ def load_scenario(name_or_folder):
                 f"No scenario {str(name_or_folder)!r}: neither a shipped scenario "
                 f"({', '.join(scenario_names())}) nor a folder holding {SSD_FILE}.")
         folder = SCENARIOS_DIR / str(name_or_folder)
-    return read_scenario(folder)
+    return folder
 
 
 def read_scenario(folder):
     """Read the scenario in `folder` (SystemStructure.ssd and its .ssv files)."""
+    from fmpy.ssp.ssd import find_components, ns, read_ssd
+    from lxml import etree
+
     folder = Path(folder)
     ssd = read_ssd(_zip_xml_files(folder))
     root = etree.parse(str(folder / SSD_FILE)).getroot()

@@ -1,0 +1,89 @@
+"""What the command lines (cli.py, batch_cli.py) share about their arguments: the argparse
+types that refuse a bad value before anything runs (argparse then exits with status 2 and
+names the option), and the spaced form of a negative value (`--omega -0.01:0.01`)."""
+
+import argparse
+import re
+
+# A value that starts with "-" but is a number or a range of numbers ("-0.01:0.01",
+# "-1e3"): argparse would take it for an option.
+_NEGATIVE_VALUE = re.compile(r"-(\d|\.\d|inf|nan)", re.IGNORECASE)
+
+
+class UsageError(ValueError):
+    """A bad option found once the scenario is read (e.g. a stop time that is not a whole
+    number of its steps): reported as argparse reports its own errors, with status 2."""
+
+
+def attach_negative_values(argv):
+    """argv with `--OPTION -VALUE` written `--OPTION=-VALUE` where VALUE looks like a
+    negative number or range, so that argparse takes it as the option's value."""
+    joined = []
+    for token in argv:
+        previous = joined[-1] if joined else ""
+        if (_NEGATIVE_VALUE.match(token) and previous.startswith("--")
+                and "=" not in previous):
+            joined[-1] = f"{previous}={token}"
+        else:
+            joined.append(token)
+    return joined
+
+
+def positive_float(text):
+    """A finite number > 0 (a time in s)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (value > 0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"must be > 0 s, not {text}")
+    return value
+
+
+def counting_number(text):
+    """A whole number >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, not {text}")
+    return value
+
+
+def natural_number(text):
+    """A whole number >= 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be at least 0, not {text}")
+    return value
+
+
+def parsed_by(parse):
+    """An argparse type that applies parse(text) and reports its ValueError's message
+    (argparse would only say "invalid value")."""
+    def convert(text):
+        try:
+            return parse(text)
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+    convert.__name__ = parse.__name__
+    return convert
+
+
+def check_experiment(scenario, step, stop):
+    """UsageError unless --step and --stop (None: the scenario's) make a whole number of
+    communication steps after the scenario's start."""
+    from .master import step_count
+
+    step = scenario.step_size if step is None else step
+    stop = scenario.stop_time if stop is None else stop
+    if step is None or stop is None:
+        return      # the master names what is missing
+    try:
+        step_count(scenario.start_time, stop, step)
+    except ValueError as error:
+        raise UsageError(f"--step/--stop: {error}") from None
