@@ -4,7 +4,9 @@
                    that completed ("ok"); the title counts the others
   scatter.png      final error and settling time against each parameter that varies across
                    the batch (a sweep's --vary, a Monte Carlo's drawn quantities); runs that
-                   were discarded or failed are marked along the bottom of each panel
+                   were discarded or failed are marked along the bottom of each panel, ok
+                   runs without a value to draw (not settled; a final error of exactly 0 on
+                   the log axis) along the top, each counted in the legend
 """
 
 import math
@@ -20,6 +22,7 @@ DPI = 110
 MAX_SCATTER_COLUMNS = 8
 FAILED_STYLE = {"discard": dict(marker="x", color="tab:orange"),
                 "error": dict(marker="+", color="tab:red")}
+NOT_DRAWN = {"final_error_deg": "ok, error 0", "settling_time_s": "ok, not settled"}
 
 
 def plot_batch(batch, folder, title=None):
@@ -108,24 +111,34 @@ def _scatter(batch, title):
         return None
     metrics = (("final_error_deg", "final error (deg)", True),
                ("settling_time_s", "settling time (s)", False))
-    figure, axes = plt.subplots(len(metrics), len(columns), squeeze=False,
+    figure, axes = plt.subplots(len(metrics), len(columns), squeeze=False, sharex="col",
                                 figsize=(3.2 * len(columns) + 1, 6.5), layout="constrained")
     for j, column in enumerate(columns):
         x, labels = _numeric([r.get(column) for r in batch.rows])
+        finite = x[np.isfinite(x)]
+        if finite.size:     # the markers along the edges do not widen the x range
+            pad = 0.05 * (finite.max() - finite.min()) or 0.5
+            axes[0, j].set_xlim(finite.min() - pad, finite.max() + pad)
         status = np.array([r["status"] for r in batch.rows])
         for i, (metric, label, log) in enumerate(metrics):
             ax = axes[i, j]
             y = np.array([np.nan if r[metric] is None else r[metric] for r in batch.rows],
                          dtype=float)
             ok = (status == "ok") & np.isfinite(y) & ((y > 0) if log else True)
-            ax.scatter(x[ok], y[ok], s=12, color="tab:blue", label="ok")
+            ax.scatter(x[ok], y[ok], s=12, color="tab:blue", label=f"ok ({ok.sum()})")
             if log and ok.any():
                 ax.set_yscale("log")
             for kind, style in FAILED_STYLE.items():
                 failed = status == kind
                 if failed.any():
-                    ax.scatter(x[failed], np.zeros(failed.sum()), s=30, label=kind,
+                    ax.scatter(x[failed], np.zeros(failed.sum()), s=30,
+                               label=f"{kind} ({failed.sum()})",
                                transform=ax.get_xaxis_transform(), clip_on=False, **style)
+            not_drawn = (status == "ok") & ~ok
+            if not_drawn.any():
+                ax.scatter(x[not_drawn], np.ones(not_drawn.sum()), s=30, marker="^",
+                           color="tab:gray", label=f"{NOT_DRAWN[metric]} ({not_drawn.sum()})",
+                           transform=ax.get_xaxis_transform(), clip_on=False)
             if labels:
                 ax.set_xticks(range(len(labels)), labels, rotation=30, fontsize=7)
             if i == len(metrics) - 1:
@@ -133,8 +146,9 @@ def _scatter(batch, title):
             if j == 0:
                 ax.set_ylabel(label)
             ax.grid(True, alpha=0.3)
-    handles, names = axes[0, 0].get_legend_handles_labels()
-    if handles:
-        axes[0, 0].legend(handles, names, loc="best", fontsize=7)
+    for ax in axes[:, 0]:       # the counts are those of every panel of the row
+        handles, names = ax.get_legend_handles_labels()
+        if handles:
+            ax.legend(handles, names, loc="best", fontsize=7)
     figure.suptitle(f"{title}: metrics against the varied parameters")
     return figure

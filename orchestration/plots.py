@@ -16,11 +16,13 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402 (the backend is chosen first)
 import numpy as np  # noqa: E402
+from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator  # noqa: E402
 
 from .metrics import attitude_error, tracking_error, vector  # noqa: E402
 
 TRANSIENT_SPAN = 3.0        # s
-ERROR_LINEAR_SPAN = 5e-2    # deg: the tracking error axis is linear within ±this, else log
+ERROR_LINEAR_SPAN = 0.1     # deg: the tracking error axis is linear within ±this (one
+                            # decade high), else log; ticks at 0 and ±10^k from there
 ANGLE_NAMES = ("γ", "ψ", "θ")
 DPI = 120
 
@@ -70,7 +72,10 @@ def _tracking_error(values, title):
                                            layout="constrained")
     for i in range(3):
         angles.plot(time, errors[:, i], label=f"{ANGLE_NAMES[i]} − {ANGLE_NAMES[i]}_S")
-    angles.set_yscale("symlog", linthresh=ERROR_LINEAR_SPAN)
+    angles.set_yscale("symlog", linthresh=ERROR_LINEAR_SPAN, linscale=1.0)
+    angles.yaxis.set_major_locator(FixedLocator(_symlog_ticks(np.abs(errors).max())))
+    angles.yaxis.set_minor_locator(NullLocator())
+    angles.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
     angles.set_ylabel("Φ − Φ_S (deg)")
     angles.legend(loc="upper right")
     angles.grid(True)
@@ -80,6 +85,15 @@ def _tracking_error(values, title):
     total.grid(True, which="both")
     figure.suptitle(title + " — tracking error")
     return figure
+
+
+def _symlog_ticks(largest):
+    """0 and ±10^k from ERROR_LINEAR_SPAN up to the decade above `largest` (deg): no tick
+    inside the linear span but 0, so that the labels do not overlap there."""
+    top = max(ERROR_LINEAR_SPAN, largest if np.isfinite(largest) else ERROR_LINEAR_SPAN)
+    decades = ERROR_LINEAR_SPAN * 10.0 ** np.arange(int(np.ceil(np.log10(top / ERROR_LINEAR_SPAN)
+                                                                 - 1e-9)) + 1)
+    return np.concatenate([-decades[::-1], [0.0], decades])
 
 
 def _stabilisation(values, title):

@@ -68,7 +68,7 @@ def _check_discard(result, quantity):
     assert result["terminated"] == (fmi2OK, 1)
     discards = [text for status, _, text in result["messages"] if status == fmi2Discard]
     assert any(text.startswith(quantity) for text in discards), discards
-    assert f"fmi2DoStep: step from t = {result['time']:.17g} refused; the FMU stays at t = {result['time']:.17g}" \
+    assert f"fmi2DoStep: step from t = {result['time']:.6g} refused; the FMU stays at t = {result['time']:.6g}" \
         in discards
     assert result["illegal_step"] == fmi2Error
     assert result["restored"] == fmi2OK and result["retry"] == fmi2OK

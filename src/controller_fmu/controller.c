@@ -145,7 +145,7 @@ fmu_status controller_outputs(void *data, double time, const fmu_instance *insta
     double value, limit;
     const char *why = singularity(d, p, &value, &limit);
     if (!why) return FMU_OK;
-    fmu_log(instance, FMU_WARNING, "%s (%g > %g) at t = %.17g s; the next step will be discarded", why, value, limit,
+    fmu_log(instance, FMU_WARNING, "%s (%g > %g) at t = %.6g s; the next step will be discarded", why, value, limit,
             time);
     return FMU_WARNING;
 }
@@ -164,6 +164,6 @@ fmu_status controller_step(void *data, double time, double step, const fmu_insta
     if (measured_attitude(d, p, instance) != FMU_OK) return FMU_ERROR;
     const char *why = singularity(d, p, &value, &limit);
     if (!why) return FMU_OK;
-    fmu_log(instance, FMU_DISCARD, "%s (%g > %g) at t = %.17g s", why, value, limit, time);
+    fmu_log(instance, FMU_DISCARD, "%s (%g > %g) at t = %.6g s", why, value, limit, time);
     return FMU_DISCARD;
 }

@@ -193,7 +193,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     if (status >= FMU_DISCARD) {
         memcpy(instance->data, instance->rollback, size);
         instance_log(instance, status == FMU_DISCARD ? fmi2Discard : fmi2Error,
-                     "fmi2DoStep: step from t = %.17g refused; the FMU stays at t = %.17g", start, start);
+                     "fmi2DoStep: step from t = %.6g refused; the FMU stays at t = %.6g", start, start);
         if (status == FMU_DISCARD) instance->state = STATE_STEP_FAILED;
         return instance_status(instance, status);
     }

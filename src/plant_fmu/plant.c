@@ -128,7 +128,7 @@ static bool state_finite(const double x[], int size, double time, const fmu_inst
 {
     for (int i = 0; i < size; i++) {
         if (!isfinite(x[i])) {
-            fmu_log(instance, FMU_ERROR, "the state is not finite at t = %.17g s (component %d = %g): the torque "
+            fmu_log(instance, FMU_ERROR, "the state is not finite at t = %.6g s (component %d = %g): the torque "
                     "M_c or the parameters overflow the equations of motion (28)", time, i + 1, x[i]);
             return false;
         }
@@ -139,12 +139,12 @@ static bool state_finite(const double x[], int size, double time, const fmu_inst
 static fmu_status plant_singular(const plant_data *d, const double x[], double time, const fmu_instance *instance)
 {
     if (d->parameterization == ATTITUDE_EULER312 && !(fabs(x[0]) <= d->gamma_max)) {
-        fmu_log(instance, FMU_DISCARD, "gamma = %g rad passes gammaMax = %g rad at t = %.17g s: the angle "
+        fmu_log(instance, FMU_DISCARD, "gamma = %g rad passes gammaMax = %g rad at t = %.6g s: the angle "
                 "kinematics (12) are singular at +-90 deg; use another parameterization", x[0], d->gamma_max, time);
         return FMU_DISCARD;
     }
     if (d->parameterization == ATTITUDE_RODRIGUES && !(sqrt(vec3_dot(x, x)) <= d->q_norm_max)) {
-        fmu_log(instance, FMU_DISCARD, "|q| = %g passes qNormMax = %g at t = %.17g s: Rodrigues parameters (19) are "
+        fmu_log(instance, FMU_DISCARD, "|q| = %g passes qNormMax = %g at t = %.6g s: Rodrigues parameters (19) are "
                 "unbounded at a rotation of 180 deg; use another parameterization", sqrt(vec3_dot(x, x)),
                 d->q_norm_max, time);
         return FMU_DISCARD;
