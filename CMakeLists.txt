@@ -1,21 +1,29 @@
 cmake_minimum_required(VERSION 3.20)
 project(attitude_fmu VERSION 0.1.0 LANGUAGES C)
 
-# The FMI 2.0 headers come from the installed fmpy (its c-code folder) or from here.
-set(FMI2_HEADERS_DIR "" CACHE PATH "folder holding fmi2Functions.h (default: the installed fmpy's c-code)")
+# The FMI 2.0 headers come from fmpy's c-code folder, or from FMI2_HEADERS_DIR. fmpy is
+# looked for in the project's .venv (made by scripts/setup.sh) when there is one, else in
+# the Python found on PATH; -DPython3_EXECUTABLE=... names another interpreter.
+set(FMI2_HEADERS_DIR "" CACHE PATH "folder holding fmi2Functions.h (default: fmpy's c-code)")
 set(FMU_OUTPUT_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fmus" CACHE PATH "where the built .fmu files are written")
 option(ATTITUDE_SANITIZE "build with -fsanitize=address,undefined" OFF)
 option(ATTITUDE_TESTS "build the C test harnesses (tests/c)" OFF)
 
 if(NOT FMI2_HEADERS_DIR)
+    if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python")
+        set(Python3_EXECUTABLE "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
+            "the Python whose fmpy gives the FMI 2.0 headers")
+    endif()
     find_package(Python3 COMPONENTS Interpreter REQUIRED)
     execute_process(
         COMMAND "${Python3_EXECUTABLE}" -c
                 "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))"
         OUTPUT_VARIABLE FMI2_HEADERS_DIR OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE fmpy_missing)
     if(fmpy_missing)
-        message(FATAL_ERROR "fmpy is not installed for ${Python3_EXECUTABLE}: "
-                            "pip install fmpy, or pass -DFMI2_HEADERS_DIR=<folder with fmi2Functions.h>")
+        message(FATAL_ERROR "fmpy is not installed for ${Python3_EXECUTABLE}, which gives the FMI 2.0 "
+                            "headers: run bash scripts/setup.sh first (it makes .venv, which CMake then "
+                            "uses), or pass -DPython3_EXECUTABLE=<a Python with fmpy> or "
+                            "-DFMI2_HEADERS_DIR=<folder with fmi2Functions.h>")
     endif()
 endif()
 if(NOT EXISTS "${FMI2_HEADERS_DIR}/fmi2Functions.h")

@@ -1,23 +1,35 @@
 """Write the generated sections of README.md: each FMU's interface table, from its
 modelDescription.xml, and the scenario catalog, from the scenarios' own READMEs.
 
-    python scripts/update_readme.py          # rewrite the sections in README.md
-    python scripts/update_readme.py --check  # exit 1 when README.md is out of date
+    python3 scripts/update_readme.py          # rewrite the sections in README.md
+    python3 scripts/update_readme.py --check  # exit 1 naming the sections out of date
 
+It reads the built FMUs (fmus/, see orchestration/fmus.py) with fmpy: run by a Python
+without fmpy, it runs itself again with the project's .venv/bin/python (scripts/setup.sh).
 A section stands between the markers <!-- NAME --> and <!-- /NAME -->, NAME being
 interface:MODEL or scenarios."""
 import argparse
+import os
 import re
 import sys
 from pathlib import Path
 
-import fmpy
+ROOT = Path(__file__).resolve().parents[1]
+VENV_PYTHON = ROOT / ".venv" / "bin" / "python"
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+try:
+    import fmpy
+except ImportError:
+    if VENV_PYTHON.is_file() and Path(sys.prefix).resolve() != (ROOT / ".venv").resolve():
+        os.execv(str(VENV_PYTHON), [str(VENV_PYTHON), __file__, *sys.argv[1:]])
+    sys.exit(f"{sys.executable} has no fmpy and there is no {VENV_PYTHON}: run "
+             "bash scripts/setup.sh first, or this script with a Python that has fmpy")
+
+sys.path.insert(0, str(ROOT))
 from orchestration.fmus import MODELS, fmu_path  # noqa: E402
 from orchestration.scenario import SCENARIOS_DIR, scenario_names  # noqa: E402
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+README = ROOT / "README.md"
 
 
 def grouped_name(name):
@@ -78,20 +90,40 @@ def replace_section(text, name, content):
     return pattern.sub(lambda m: m.group(1) + content + "\n" + m.group(2), text)
 
 
-def updated_readme(text):
-    for model in MODELS:
-        text = replace_section(text, f"interface:{model}", interface_table(model))
-    return replace_section(text, "scenarios", scenario_catalog())
+def sections():
+    """{section name: its generated content}."""
+    generated = {f"interface:{model}": interface_table(model) for model in MODELS}
+    generated["scenarios"] = scenario_catalog()
+    return generated
+
+
+def updated_readme(text, generated):
+    for name, content in generated.items():
+        text = replace_section(text, name, content)
+    return text
+
+
+def stale_sections(text, generated):
+    """The names of the sections of `text` that differ from their `generated` content."""
+    return [name for name, content in generated.items()
+            if replace_section(text, name, content) != text]
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--check", action="store_true", help="only check that README.md is up to date")
+    parser.add_argument("--check", action="store_true",
+                        help="only check that README.md is up to date (exit 1 naming the "
+                             "sections that are not)")
     args = parser.parse_args()
     text = README.read_text()
-    new = updated_readme(text)
+    generated = sections()
+    new = updated_readme(text, generated)
     if args.check:
-        sys.exit(0 if new == text else 1)
+        stale = stale_sections(text, generated)
+        if stale:
+            sys.exit(f"README.md is out of date in the section(s) {', '.join(stale)}: run "
+                     "python3 scripts/update_readme.py (after building the FMUs)")
+        return
     README.write_text(new)
 
 

@@ -1,8 +1,14 @@
 # The compute floor harness: dlopens the FMU binaries and calls them directly.
 #   make -C bench/c PYTHON=.venv/bin/python
-# The FMI 2.0 headers come from fmpy's c-code folder.
-PYTHON ?= python3
-FMI_INCLUDE ?= $(shell $(PYTHON) -c "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))")
+# The FMI 2.0 headers come from the c-code folder of PYTHON's fmpy (default: the project's
+# .venv when there is one, else python3). A relative PYTHON is taken from the directory
+# make was called from (make -C changes into bench/c; the shell's PWD still names it).
+PYTHON ?= $(or $(wildcard $(abspath ../../.venv/bin/python)),python3)
+PYTHON_PATH := $(if $(findstring /,$(PYTHON)),$(abspath $(if $(filter /%,$(PYTHON)),,$(PWD)/)$(PYTHON)),$(PYTHON))
+FMI_INCLUDE ?= $(shell $(PYTHON_PATH) -c "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))")
+ifeq ($(FMI_INCLUDE),)
+$(error no FMI 2.0 headers: $(PYTHON_PATH) has no fmpy; pass PYTHON=<a Python with fmpy> or FMI_INCLUDE=<folder>)
+endif
 CC ?= cc
 CFLAGS ?= -O2 -std=c11 -Wall -Wextra
 BUILD ?= build
