@@ -116,3 +116,25 @@ def test_the_module_entry_point_prints_no_progress_bar_when_piped(tmp_path):
          "--out", str(tmp_path)], capture_output=True, text=True, check=True)
     assert "final attitude error" in completed.stdout
     assert completed.stderr == ""
+
+
+HEAVY = ("numpy", "fmpy", "matplotlib", "scipy", "dask", "distributed")
+
+
+@pytest.mark.parametrize("arguments, not_imported", [
+    (["list"], HEAVY),
+    (["--help"], HEAVY),
+    (["run", "--help"], HEAVY),
+    (["montecarlo", "--help"], HEAVY),
+    (["run", "problem1-euler", "--stop", "1", "--no-plots", "--out", "{out}"], HEAVY[2:]),
+])
+def test_a_command_imports_only_what_it_uses(arguments, not_imported, tmp_path):
+    """What makes `list`, `--help` and a short run start fast (bench/bench_startup.py times
+    them): NumPy and FMPy only for a run, matplotlib only for figures, scipy and Dask only
+    for batches."""
+    arguments = [a.format(out=tmp_path) for a in arguments]
+    code = ("import sys\nfrom orchestration.cli import main\n"
+            f"try:\n    main({arguments!r})\nexcept SystemExit:\n    pass\n"
+            f"print(sorted(m for m in {not_imported!r} if m in sys.modules), file=sys.stderr)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stderr.splitlines()[-1] == "[]", done.stderr
