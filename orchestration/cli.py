@@ -127,7 +127,6 @@ def _list(arguments):
 
 def _run(arguments):
     from fmpy.util import write_csv
-    from tqdm import tqdm
 
     from .master import Master, SimulationStopped, parse_assignment
     from .metrics import SETTLING_FRACTION, summarize
@@ -137,11 +136,14 @@ def _run(arguments):
     scenario = load_scenario(arguments.scenario)
     check_experiment(scenario, arguments.step, arguments.stop)
     with Master(scenario) as master:
-        bar = tqdm(unit="step", disable=not sys.stderr.isatty(), leave=False, desc=scenario.name)
+        bar, progress = None, None
+        if sys.stderr.isatty():     # a progress bar on a terminal only
+            from tqdm import tqdm
+            bar = tqdm(unit="step", leave=False, desc=scenario.name)
 
-        def progress(done, total):
-            bar.total = total
-            bar.update(done - bar.n)
+            def progress(done, total):
+                bar.total = total
+                bar.update(done - bar.n)
 
         started = time.perf_counter()
         stop = None
@@ -152,7 +154,8 @@ def _run(arguments):
         except SimulationStopped as stopped:
             result, stop = stopped.result, stopped
         finally:
-            bar.close()
+            if bar is not None:
+                bar.close()
         elapsed = time.perf_counter() - started
 
     for message in result.messages:
