@@ -31,35 +31,31 @@ def attach_negative_values(argv):
 
 def positive_float(text):
     """A finite number > 0 (a time in s)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    value = _number(text, float, "a number")
     if not (value > 0 and value != float("inf")):
         raise argparse.ArgumentTypeError(f"must be > 0 s, not {text}")
     return value
 
 
-def counting_number(text):
-    """A whole number >= 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, not {text}")
-    return value
+def whole_number_from(least):
+    """An argparse type: a whole number >= least."""
+    def whole_number(text):
+        value = _number(text, int, "a whole number")
+        if value < least:
+            raise argparse.ArgumentTypeError(f"must be at least {least}, not {text}")
+        return value
+    return whole_number
 
 
-def natural_number(text):
-    """A whole number >= 0."""
+counting_number = whole_number_from(1)
+natural_number = whole_number_from(0)
+
+
+def _number(text, kind, what):
     try:
-        value = int(text)
+        return kind(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be at least 0, not {text}")
-    return value
+        raise argparse.ArgumentTypeError(f"{text!r} is not {what}") from None
 
 
 def parsed_by(parse):

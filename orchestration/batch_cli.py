@@ -8,8 +8,12 @@ Both write into --out (default results/<scenario>-<command>/):
                   metrics, FMU messages), sorted by run index
   runs.parquet    the same, when pyarrow can be imported
   batch.json      the command, its options, the counts, the wall time and the workers
-  histograms.png, scatter.png   the summary figures (orchestration.batch_plots)
-Progress goes to stderr: a tqdm bar with ETA on a terminal, otherwise plain lines (about
+  histograms.png, scatter.png   the summary figures (orchestration.batch_plots); none when
+                  no run completed (the output says so)
+A bad option that would fail every run (a --vary, --omega, --tau or --stop that cannot
+be, a stop time off the step grid) is argparse's error, status 2, before any run. Without
+--workers a short batch runs serially (orchestration.batch.SERIAL_BELOW_S), and the
+summary line says where the runs went and why. Progress goes to stderr: a tqdm bar with ETA on a terminal, otherwise plain lines (about
 every 10 % of the runs, at most a minute apart) that logs keep readable. Ctrl-C stops the
 batch, writes the finished runs and exits with status 130 (while a local cluster starts, a
 few seconds, Ctrl-C is ignored: press it again once the runs are under way).
