@@ -35,6 +35,8 @@ log="bench/results/run-$(date +%Y%m%d-%H%M%S).txt"
     echo
     "$PROJECT_PYTHON" bench/bench_scipy.py
     echo
+    "$PROJECT_PYTHON" bench/bench_startup.py
+    echo
     "$BENCH_VENV/bin/python" bench/bench_pythonfmu.py
     echo
     "$BENCH_VENV/bin/python" bench/bench_basilisk.py
