@@ -46,7 +46,8 @@ def add_batch_commands(subparsers):
                     "attitude error, peak |M_c|, settling time and Lyapunov rate residual.",
         epilog="Exit status: 0 when every run has its row (whatever its status), "
                f"{EXIT_INTERRUPTED} after Ctrl-C (the finished runs are written), 1 when the "
-               "batch cannot start.")
+               "batch cannot start (bad parameters or FMUs, an unreachable scheduler), 2 for "
+               "a bad option (before any run).")
     sweep.add_argument("scenario", metavar="SCENARIO",
                        help="a scenario name (see 'list') or a folder holding SystemStructure.ssd")
     sweep.add_argument("--vary", action="append", required=True, default=None,
@@ -66,7 +67,8 @@ def add_batch_commands(subparsers):
                     "the same seed gives the same rows whatever the number of workers).",
         epilog="Exit status: 0 when every run has its row (whatever its status), "
                f"{EXIT_INTERRUPTED} after Ctrl-C (the finished runs are written), 1 when the "
-               "batch cannot start.")
+               "batch cannot start (bad parameters or FMUs, an unreachable scheduler), 2 for "
+               "a bad option (before any run).")
     mc.add_argument("scenario", metavar="SCENARIO",
                     help="a scenario name (see 'list') or a folder holding SystemStructure.ssd")
     mc.add_argument("--runs", type=counting_number, required=True, metavar="N",
