@@ -88,10 +88,11 @@ METRIC_COLUMNS = ("final_time_s", "initial_error_deg", "final_error_deg", "peak_
 CHUNKS_PER_THREAD = 20      # default Dask tasks per worker thread of a batch
 
 # A batch whose serial run time (estimated from its first run) is below this runs
-# serially by default: a 2-worker LocalCluster costs 2-3 s to start and stop on a 2-core
-# machine and gives 1.5-1.8x, so it pays off from about 6 s of serial work
-# (bench/bench_startup.py measures the break-even).
-SERIAL_BELOW_S = 6.0
+# serially by default. A 2-worker LocalCluster on a 2-core machine costs S = 2.5-8 s to
+# start and stop (more under load) and then runs 1.5x faster, so it pays off above
+# S / (1 - 1/1.5) = 7-25 s of serial work (issue 16's 20 runs: 3.1 s serial, 6.2 s on the
+# cluster, S = 4.2 s: 12 s). bench/bench_startup.py measures the break-even.
+SERIAL_BELOW_S = 10.0
 
 LAW_TARGETS = {1: "Phi_target", 2: "Lambda_target", 3: "q_target", 4: "sigma_target"}
 

@@ -6,6 +6,7 @@ import dask
 import pytest
 from fmpy.util import read_csv, write_csv
 
+from orchestration.batch import SERIAL_BELOW_S
 from orchestration.cli import EXIT_FAILED, EXIT_INCOMPARABLE, EXIT_USAGE, main
 
 
@@ -154,5 +155,5 @@ def test_a_short_batch_runs_serially_and_says_so(tmp_path, capsys):
                  "--no-plots", "--progress", "none", "--out", str(tmp_path)]) == 0
     first = capsys.readouterr().out.splitlines()[0]
     assert " s serially: about " in first
-    assert "s of runs, below the 6 s from which a local Dask cluster pays for its start " \
-           "(--workers N starts one)" in first
+    assert (f"s of runs, below the {SERIAL_BELOW_S:g} s from which a local Dask cluster pays "
+            "for its start (--workers N starts one)") in first
