@@ -17,6 +17,7 @@ from orchestration.batch import (MonteCarloRanges, RunOptions, Session,
                                  attitude_start, lyapunov_rate_residual, montecarlo_specs,
                                  parse_vary, read_rows, run_batch, sweep_specs,
                                  uniform_quaternion, write_csv, write_parquet)
+from orchestration import batch as batch_module
 from orchestration.master import Master, ParameterError, SimulationStopped, simulate
 from orchestration.metrics import rotation_angle, vector
 
@@ -198,6 +199,21 @@ def test_a_dask_batch_gives_the_rows_of_the_serial_path(cluster):
     with Client(cluster.scheduler_address) as client:
         kept = client.run(lambda: len(__import__("orchestration.batch").batch._SESSIONS))
     assert set(kept.values()) == {0}
+
+
+def test_by_default_a_short_batch_stays_serial_and_a_long_one_goes_to_a_cluster(monkeypatch):
+    specs = montecarlo_specs("problem1-euler", 4, seed=5)
+    options = RunOptions(stop_time=20.0)
+    serial = run_batch("problem1-euler", specs, options, workers=0)
+    short = run_batch("problem1-euler", specs, options)
+    assert short.workers == 0 and short.how.startswith("serially: about ")
+    same_rows(serial.rows, short.rows)
+    # a batch estimated above the break-even: the first run here, the others on 2 workers
+    monkeypatch.setattr(batch_module, "SERIAL_BELOW_S", 0.0)
+    monkeypatch.setattr(batch_module, "default_workers", lambda: 2)
+    long = run_batch("problem1-euler", specs, options)
+    assert long.workers == 2 and long.how == "on a local Dask cluster of 2 workers"
+    same_rows(serial.rows, long.rows)
 
 
 def test_a_failing_run_is_recorded_with_its_reason(cluster):
