@@ -114,6 +114,7 @@ def test_compare_that_cannot_compare_has_its_own_status(result_csv, tmp_path, ca
 
 
 def test_an_unreachable_scheduler_is_one_line(tmp_path, capsys):
+    import distributed  # noqa: F401  its defaults first, so that the set below is undone alone
     with dask.config.set({"distributed.comm.timeouts.connect": "1s"}):
         status = main(["montecarlo", "problem1-euler", "--runs", "2", "--seed", "1",
                        "--stop", "1", "--scheduler", "tcp://127.0.0.1:9",
