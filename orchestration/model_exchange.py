@@ -28,10 +28,9 @@ import numpy as np
 from fmpy.fmi2 import FMU2Model, fmi2Discard, fmi2Error, fmi2EventInfo, fmi2Warning
 from scipy.integrate import solve_ivp
 
+from .interfaces import DEFAULT_RTOL, SOLVERS
 from .master import PROGRESS_UPDATES, Master, _Loop
 
-SOLVERS = ("cvode", "DOP853", "RK45", "Radau", "BDF", "LSODA")
-DEFAULT_RTOL = 1e-10
 CONTINUE, RETRY, FAIL = 0, 1, -1     # what a failed evaluation tells the solver
 
 

@@ -21,6 +21,9 @@ The master's options are tool-specific data in DefaultExperiment:
 
 stepSize is the communication step H in s, ordering is "gauss-seidel" or "jacobi",
 recordInterval records every n-th communication point.
+
+FMPy and lxml are imported by the functions that read the files, so that listing the
+scenarios (scenario_names, scenario_description) stays cheap.
 """
 
 import io
@@ -31,9 +34,6 @@ import weakref
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
-
-from fmpy.ssp.ssd import find_components, ns, read_ssd
-from lxml import etree
 
 from .ssp_archive import SSD_FILE
 
@@ -125,14 +125,28 @@ def load_scenario(name_or_path):
     path = Path(name_or_path)
     if path.is_file() and path.suffix == ".ssp":
         return read_archive(path)
-    if not (path / SSD_FILE).is_file():
-        if str(name_or_path) not in scenario_names():
+    return read_scenario(_folder_of(name_or_path))
+
+
+def scenario_description(name_or_folder):
+    """The description of a scenario (the SSD's description attribute), read from the
+    SSD's root element alone."""
+    from lxml import etree
+    _, root = next(etree.iterparse(str(_folder_of(name_or_folder) / SSD_FILE),
+                                   events=("start",)))
+    return root.get("description", "")
+
+
+def _folder_of(name_or_folder):
+    folder = Path(name_or_folder)
+    if not (folder / SSD_FILE).is_file():
+        if str(name_or_folder) not in scenario_names():
             raise FileNotFoundError(
-                f"No scenario {str(name_or_path)!r}: neither a shipped scenario "
+                f"No scenario {str(name_or_folder)!r}: neither a shipped scenario "
                 f"({', '.join(scenario_names())}), a folder holding {SSD_FILE} nor an .ssp "
                 "archive.")
-        path = SCENARIOS_DIR / str(name_or_path)
-    return read_scenario(path)
+        folder = SCENARIOS_DIR / str(name_or_folder)
+    return folder
 
 
 def read_archive(path):
@@ -153,6 +167,9 @@ def read_archive(path):
 def read_scenario(folder, name=None):
     """Read the scenario in `folder` (SystemStructure.ssd and its .ssv files); its name is
     `name`, by default the folder's."""
+    from fmpy.ssp.ssd import find_components, ns, read_ssd
+    from lxml import etree
+
     folder = Path(folder)
     ssd = read_ssd(_zip_xml_files(folder))
     root = etree.parse(str(folder / SSD_FILE)).getroot()

@@ -153,7 +153,7 @@ static bool values_finite(const fmu_instance *instance, fmu_role role, fmu_statu
         if (v->type != FMU_REAL || (role == FMU_ALGEBRAIC ? v->causality != FMU_OUTPUT : v->role != role)) continue;
         const double value = *(const double *)((const char *)instance->data + v->offset);
         if (!isfinite(value)) {
-            instance_log(instance, status, "%s: %s %s = %g is not finite at t = %.17g s: the inputs, states or "
+            instance_log(instance, status, "%s: %s %s = %g is not finite at t = %.6g s: the inputs, states or "
                          "parameters overflow %s", function, role == FMU_ALGEBRAIC ? "output" : "derivative",
                          v->name, value, instance->time, info->model_identifier);
             return false;
@@ -189,7 +189,7 @@ fmu_status instance_update_derivatives(fmu_instance *instance, const char *funct
     if (status > FMU_WARNING || !instance->derivatives_stale || !instance->model->derivatives) return status;
     const fmu_status derivatives = instance->model->derivatives(instance->data, instance->time, instance);
     if (derivatives > FMU_WARNING) {
-        instance_log(instance, derivatives, "%s: the derivatives cannot be computed at t = %.17g s", function,
+        instance_log(instance, derivatives, "%s: the derivatives cannot be computed at t = %.6g s", function,
                      instance->time);
         return instance_status(instance, derivatives);
     }

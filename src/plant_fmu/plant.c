@@ -138,7 +138,7 @@ static bool state_finite(const double x[], int size, double time, const fmu_inst
 {
     for (int i = 0; i < size; i++) {
         if (!isfinite(x[i])) {
-            fmu_log(instance, FMU_ERROR, "the state is not finite at t = %.17g s (component %d = %g): the torque "
+            fmu_log(instance, FMU_ERROR, "the state is not finite at t = %.6g s (component %d = %g): the torque "
                     "M_c or the parameters overflow the equations of motion (28)", time, i + 1, x[i]);
             return false;
         }
@@ -165,12 +165,12 @@ static fmu_status plant_singular(const plant_data *d, const double x[], double t
                                  const fmu_instance *instance)
 {
     if (d->parameterization == ATTITUDE_EULER312 && !(boundary_margin(d, x) > 0.0)) {
-        fmu_log(instance, status, "gamma = %g rad reaches gammaMax = %g rad at t = %.17g s: the angle "
+        fmu_log(instance, status, "gamma = %g rad reaches gammaMax = %g rad at t = %.6g s: the angle "
                 "kinematics (12) are singular at +-90 deg; use another parameterization", x[0], d->gamma_max, time);
         return status;
     }
     if (d->parameterization == ATTITUDE_RODRIGUES && !(boundary_margin(d, x) > 0.0)) {
-        fmu_log(instance, status, "|q| = %g reaches qNormMax = %g at t = %.17g s: Rodrigues parameters (19) are "
+        fmu_log(instance, status, "|q| = %g reaches qNormMax = %g at t = %.6g s: Rodrigues parameters (19) are "
                 "unbounded at a rotation of 180 deg; use another parameterization", sqrt(vec3_dot(x, x)),
                 d->q_norm_max, time);
         return status;
@@ -244,7 +244,7 @@ fmu_status plant_event(void *data, double time, fmu_event *event, const fmu_inst
         if (ss >= 1.0) {
             for (int i = 0; i < 3; i++) d->attitude[i] = -d->attitude[i] / ss;
             event->states_changed = 1;
-            fmu_log(instance, FMU_OK, "|sigma|^2 = %.17g at t = %.17g s: switched to the shadow set", ss, time);
+            fmu_log(instance, FMU_OK, "|sigma|^2 = %.17g at t = %.6g s: switched to the shadow set", ss, time);
         }
         return FMU_OK;
     }
