@@ -38,7 +38,6 @@ COMMAND = re.compile(r"(attitude-fmu|\.venv/bin/\S+|python3?|bash|cmake|make|pip
 NOT_COMMANDS = ("json", "text")     # fenced blocks of file contents and of recorded output
 TIMEOUT = 600   # s, per command
 
-ISSUE_14 = "rewritten by the export command of issue 14"
 SETUP = "sets up the machine: scripts/setup.sh (--test) does it, and CI runs it first (.ci/run)"
 ENGINES = ("installs the co-simulation engines: scripts/install-engines.sh, part of "
            "scripts/setup.sh --test, which CI runs")
@@ -63,17 +62,31 @@ class Rule:
 
 
 RULES = [
-    # engines: the commands of issue 14's export
-    Rule(r"", ISSUE_14, "README.md#libcosim", skip=True),
-    Rule(r"", ISSUE_14, "README.md#Ecos", skip=True),
-    Rule(r"", ISSUE_14, "README.md#INTO-CPS Maestro", skip=True),
-    Rule(r"", ISSUE_14, "README.md#fmpy", skip=True),
-    Rule(r"", ISSUE_14, "docs/INTEROP.md#libcosim", skip=True),
-    Rule(r"", ISSUE_14, "docs/INTEROP.md#Ecos", skip=True),
-    Rule(r"", ISSUE_14, "docs/INTEROP.md#INTO-CPS Maestro", skip=True),
-    Rule(r"^ecos simulate", ISSUE_14, "docs/INTEROP.md", skip=True),
-    Rule(r"^(ecos --version|java -jar maestro)", ISSUE_14 + " (the smoke checks of "
-         "scripts/install-engines.sh)", "docs/INTEROP.md", skip=True),
+    # engines: what the export command writes, run in each engine
+    Rule(r"OMSIMULATOR|libOMSimulator|from OMSimulator", "needs OMSimulator, built from its "
+         "sources (no registry serves it): tests/interop/test_interop_omsimulator.py runs these "
+         "when OMSIMULATOR names it", skip=True),
+    Rule(r"^CosimExecution\.from_ssp_file", "one line of the libcosim snippet of "
+         "docs/INTEROP.md, which runs as written", "README.md", skip=True),
+    Rule(r'^"\$ECOS" (simulate --path \S+ --stepSize 0\.1) --stopTime 2000',
+         "a shell variable does not outlive its command here: the ecos path of the line above "
+         "is inlined, and the 2000 s run shortened to 20 s",
+         replace=r'"$(.venv/bin/python -c \'import ecospy, pathlib; print(pathlib.Path(ecospy.__file__)'
+                 r'.parent / "binaries" / "ecos")\')" \1 --stopTime 20'),
+    Rule(r"^java -jar ~/\.cache/spacecraft-interop/maestro", "the 2000 s scenario in Maestro's "
+         "interpreter takes minutes: tests/interop/test_interop_maestro.py runs an exported "
+         "multi-model", skip=True),
+    Rule(r"^java -jar maestro-3\.1\.1-jar-with-dependencies\.jar", "the jar and mm.json stand "
+         "for the files of the commands above", "docs/INTEROP.md", skip=True),
+    Rule(r"^simulate_fmu\(", "a fragment: tests/interop/test_interop_fmpy.py runs it with its "
+         "inputs.csv", "README.md", skip=True),
+    Rule(r'add_local_slave|ss\.add_model\("plant", "SpacecraftPlant\.fmu"\)', "an API sketch on "
+         "FMUs in the current folder: tests/interop/test_interop_libcosim.py and "
+         "test_interop_ecos.py run the same calls on the built FMUs", "docs/INTEROP.md", skip=True),
+    Rule(r"-dynamiclib", "the macOS command: tests/test_platforms.py runs it on Linux with clang "
+         "(-shared -fPIC for -dynamiclib, an .so, -lm)", "docs/INTEROP.md", skip=True),
+    Rule(r"^attitude-fmu (run|export SCENARIO( --format maestro)?)$", "a synopsis: the commands "
+         "around it run it on a scenario", "docs/INTEROP.md", skip=True),
     # setting up
     Rule(r"^bash scripts/setup\.sh( --test)?$|^scripts/setup\.sh --test$", SETUP, skip=True),
     Rule(r"^pip install \.$", SETUP + " (pip install . is its last step)", skip=True),
@@ -82,7 +95,8 @@ RULES = [
     Rule(r"^scripts/install-engines\.sh PYTHON$", ENGINES, "README.md", skip=True),
     Rule(r"-m pytest", SUITE, skip=True),
     # synopses
-    Rule(r"^attitude-fmu (run|compare)( SCENARIO| RESULT\.csv|$)", SYNOPSIS, "README.md", skip=True),
+    Rule(r"^attitude-fmu (run|compare|export)( SCENARIO| RESULT\.csv|$)|^\[--interface |\[--solver |"
+         r"^attitude-fmu run --interface model-exchange$", SYNOPSIS, "README.md", skip=True),
     Rule(r"^scripts/run-fuzz\.sh \[SECONDS\]", SYNOPSIS.replace("test_cli.py", "test_memory.py"),
          "docs/ROBUSTNESS.md", skip=True),
     Rule(r"^cmake --build$", "a fragment of the command above it", "docs/ROBUSTNESS.md", skip=True),
