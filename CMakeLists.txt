@@ -48,7 +48,7 @@ file(GLOB ATTITUDE_SOURCES CONFIGURE_DEPENDS ${SRC}/attitude/*.c ${SRC}/spacecra
 # the standard-neutral core (src/fmu) and the FMI 2.0 entry points on it (src/fmi2)
 set(FMI2_LAYER_SOURCES
     ${SRC}/fmu/continuous_states.c ${SRC}/fmu/instance.c ${SRC}/fmu/log_categories.c ${SRC}/fmu/state_blob.c
-    ${SRC}/fmu/variables.c
+    ${SRC}/fmu/rates.c ${SRC}/fmu/variables.c
     ${SRC}/fmi2/fmi2_call_rules.c ${SRC}/fmi2/fmi2_co_simulation.c ${SRC}/fmi2/fmi2_fmu_state.c
     ${SRC}/fmi2/fmi2_functions.c ${SRC}/fmi2/fmi2_model_exchange.c ${SRC}/fmi2/fmi2_variables.c)
 set(COMMON_INCLUDES ${SRC}/fmu ${SRC}/attitude ${SRC}/spacecraft)

@@ -99,7 +99,10 @@ VARIANT_REFUSED_BY_VARIABLE = {
 # The optional capabilities both FMUs declare false: the call is let in by the
 # state machine and refused with fmi2Error ("not supported"), which puts the
 # instance in the error state.
-NOT_SUPPORTED = {"fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives"}
+NOT_SUPPORTED = {"fmi2GetDirectionalDerivative"}
+# The controller interpolates no input (canInterpolateInputs = false): its input
+# Phi[1] has no derivative to set, which is refused likewise.
+NO_DERIVATIVE = {("AttitudeController", "fmi2SetRealInputDerivatives"): "Phi[1] (value reference"}
 
 # Where an allowed call takes the instance (otherwise it stays).
 TRANSITIONS = {
@@ -424,9 +427,10 @@ def test_call_sequence(case):
 
     # allowed
     assert not any("illegal call" in t for t in texts), texts
-    if row in NOT_SUPPORTED:
+    if row in NOT_SUPPORTED or (model, row) in NO_DERIVATIVE:
         assert status == fmi2Error
-        assert any(t.startswith(f"{row}: not supported") for t in texts), texts
+        expected = f"{row}: " + NO_DERIVATIVE.get((model, row), "not supported")
+        assert any(t.startswith(expected) for t in texts), texts
         assert after == ERROR
         return
     if row in STATUS_RESULT:

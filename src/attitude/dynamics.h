@@ -16,6 +16,12 @@ void reference_frame_rate(reference_frame frame, double n, double omega0[3]);
 void gravity_gradient_torque(const double s[3][3], const double inertia[3][3], double n,
                              reference_frame frame, double time, double m_g[3]);
 
+/* dM_g/dt along the motion: the attitude S turning at omega_relative (body
+ * axes, relative to the reference frame) and, in the inertial frame, the radius */
+void gravity_gradient_torque_rate(const double s[3][3], const double inertia[3][3], double n,
+                                  reference_frame frame, double time, const double omega_relative[3],
+                                  double m_g_rate[3]);
+
 /* [omega x] J omega */
 void gyroscopic_torque(const double inertia[3][3], const double omega[3], double out[3]);
 

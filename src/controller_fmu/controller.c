@@ -1,5 +1,5 @@
 /* AttitudeController model callbacks (controller_model.h): start, the law as
- * outputs, the step; for model exchange (no states) the event indicator of the
+ * outputs and their derivatives along the motion, the step; for model exchange (no states) the event indicator of the
  * law's limit and the event that ends the run there. */
 #include <math.h>
 #include <string.h>
@@ -28,8 +28,7 @@ fmu_status controller_start(void *data, double start_time, const fmu_instance *i
         fmu_log(instance, FMU_ERROR, "referenceFrame = %d is not 1 (orbital) or 2 (inertial)", frame);
         return FMU_ERROR;
     }
-    double inverse[3][3];
-    if (!valid_positive(instance, "tau", d->law.tau) || !valid_inertia(instance, d->law.inertia, inverse) ||
+    if (!valid_positive(instance, "tau", d->law.tau) || !valid_inertia(instance, d->law.inertia, d->inertia_inverse) ||
         !valid_positive(instance, "mu", d->mu) || !valid_positive(instance, "R", d->radius) ||
         !valid_singularity_limits(instance, d->gamma_max, d->q_norm_max)) {
         return FMU_ERROR;
@@ -73,34 +72,38 @@ static fmu_status measured_attitude(const controller_data *d, double p[4], const
     return FMU_OK;
 }
 
-/* The target at `time` in the law's set, and in angles for the output Phi_s. */
-static void current_target(controller_data *d, const attitude_parameterization *set, double time,
-                           attitude_target *target)
+/* The target at `time` in the law's set, and in angles phi_s. */
+static void current_target(const controller_data *d, const attitude_parameterization *set, double time,
+                           attitude_target *target, double phi_s[3])
 {
     if (d->program) {
         double phi_dot[3], phi_ddot[3];
-        euler_program(d->phi_target, d->phi_amplitude, d->phi_period, d->phi_phase, time, d->phi_s, phi_dot,
+        euler_program(d->phi_target, d->phi_amplitude, d->phi_period, d->phi_phase, time, phi_s, phi_dot,
                       phi_ddot);
-        map_euler_target(set, d->phi_s, phi_dot, phi_ddot, target);
+        map_euler_target(set, phi_s, phi_dot, phi_ddot, target);
         return;
     }
     const double *constants[] = {NULL, d->phi_target, d->lambda_target_unit, d->q_target, d->sigma_target};
     memset(target, 0, sizeof *target);
     memcpy(target->p, constants[d->law_set], (size_t)set->size * sizeof(double));
     if (set == &ATTITUDE_EULER312_SET) {
-        memcpy(d->phi_s, target->p, sizeof d->phi_s);
+        memcpy(phi_s, target->p, 3 * sizeof(double));
     } else {
-        attitude_convert(set, target->p, &ATTITUDE_EULER312_SET, d->phi_s);
+        attitude_convert(set, target->p, &ATTITUDE_EULER312_SET, phi_s);
     }
 }
 
-/* Shortest path for the quaternion law: the target and its derivatives
+/* Shortest path for the quaternion law: the target and its derivatives are
  * negated when Lambda^T Lambda_S < 0 (docs/MODEL.md). */
-static void nearer_quaternion_target(const double lambda[4], attitude_target *target)
+static bool quaternion_target_farther(const attitude_parameterization *set, const double lambda[4],
+                                      const attitude_target *target)
 {
-    const double dot = lambda[0] * target->p[0] + lambda[1] * target->p[1] + lambda[2] * target->p[2] +
-                       lambda[3] * target->p[3];
-    if (dot >= 0.0) return;
+    return set == &ATTITUDE_QUATERNION_SET && lambda[0] * target->p[0] + lambda[1] * target->p[1] +
+                                                  lambda[2] * target->p[2] + lambda[3] * target->p[3] < 0.0;
+}
+
+static void negate_target(attitude_target *target)
+{
     for (int i = 0; i < 4; i++) {
         target->p[i] = -target->p[i];
         target->p_dot[i] = -target->p_dot[i];
@@ -146,8 +149,8 @@ fmu_status controller_outputs(void *data, double time, const fmu_instance *insta
     double p[4];
     if (measured_attitude(d, p, instance) != FMU_OK) return FMU_ERROR;
     attitude_target target;
-    current_target(d, set, time, &target);
-    if (set == &ATTITUDE_QUATERNION_SET) nearer_quaternion_target(p, &target);
+    current_target(d, set, time, &target, d->phi_s);
+    if (quaternion_target_farther(set, p, &target)) negate_target(&target);
     decomposition_law(set, &d->law, &d->orbit, p, d->omega, &target, time, &d->result);
 
     double lambda[4], lambda_target[4];
@@ -161,6 +164,116 @@ fmu_status controller_outputs(void *data, double time, const fmu_instance *insta
     fmu_log(instance, FMU_WARNING, "%s (%g > %g) at t = %.17g s; the next step will be discarded", why, value, limit,
             time);
     return FMU_WARNING;
+}
+
+/* The step of the directional difference of domega_C/dt, as a fraction of the
+ * shortest time scale of the motion (tau, a program period / 2 pi, 1 / |omega|):
+ * the fourth-order stencil's truncation is then ~1e-12 and its rounding ~1e-13
+ * of |domega_C/dt| (docs/MODEL.md, "Input and output derivatives"). */
+#define RATE_STEP_FRACTION 1e-3
+
+/* The shortest time scale (s) on which the law's terms change along the motion. */
+static double motion_time_scale(const controller_data *d)
+{
+    double scale = d->law.tau;
+    const double rate = sqrt(vec3_dot(d->omega, d->omega));
+    if (rate * scale > 1.0) scale = 1.0 / rate;
+    for (int i = 0; i < 3; i++) {
+        if (d->program && d->phi_amplitude[i] != 0.0) scale = fmin(scale, d->phi_period[i] / (2.0 * M_PI));
+    }
+    return scale;
+}
+
+/* The controller's model of the motion at (p, omega, time): dp/dt from the
+ * kinematics (12), (13), (19), (25) and domega/dt from Euler's equation (28)
+ * with its J, the torque M_c it gives and, when it compensates it, M_g. */
+static void modelled_motion(const controller_data *d, const attitude_parameterization *set, const double p[],
+                            double time, double p_dot[4], double omega_dot[3], double omega_relative[3],
+                            double s[3][3])
+{
+    double s_omega0[3], gyroscopic[3], torque[3];
+    set->dcm(p, s);
+    mat3_mul_vec(s, d->orbit.omega0, s_omega0);
+    for (int i = 0; i < 3; i++) omega_relative[i] = d->omega[i] - s_omega0[i];
+    attitude_rate(set, p, omega_relative, p_dot);
+    gyroscopic_torque(d->law.inertia, d->omega, gyroscopic);
+    double m_g[3] = {0.0, 0.0, 0.0};
+    if (d->law.compensate_gravity_gradient) {
+        gravity_gradient_torque(s, d->law.inertia, d->orbit.n, (reference_frame)d->orbit.reference_frame, time, m_g);
+    }
+    for (int i = 0; i < 3; i++) torque[i] = d->result.m_c[i] + m_g[i] - gyroscopic[i];
+    mat3_mul_vec(d->inertia_inverse, torque, omega_dot);
+}
+
+/* domega_C/dt of the full law (37), (47), (P.8) at the point p + e dp/dt,
+ * omega + e domega/dt, time + e of the motion; the target on the side of the
+ * quaternion law's choice at e = 0. */
+static void required_acceleration_at(const controller_data *d, const attitude_parameterization *set,
+                                     const double p[], const double p_dot[], const double omega_dot[], double time,
+                                     bool negate, double e, double omega_c_dot[3])
+{
+    double p_e[4], omega_e[3], phi_s[3];
+    for (int i = 0; i < set->size; i++) p_e[i] = p[i] + e * p_dot[i];
+    for (int i = 0; i < 3; i++) omega_e[i] = d->omega[i] + e * omega_dot[i];
+    attitude_target target;
+    current_target(d, set, time + e, &target, phi_s);
+    if (negate) negate_target(&target);
+    law_parameters full = d->law;
+    full.feedforward = 1;
+    law_result result;
+    decomposition_law(set, &full, &d->orbit, p_e, omega_e, &target, time + e, &result);
+    memcpy(omega_c_dot, result.omega_c_dot, sizeof result.omega_c_dot);
+}
+
+/* The output derivatives along the motion (docs/MODEL.md, "Input and output
+ * derivatives"): domega_C/dt is the full law's feed-forward (37), (47), (P.8),
+ * with or without feed-forward in M_C; and from (35), (45), (P.6)
+ * dM_C/dt = domega/dt x J omega + omega x J domega/dt
+ *         + J [d2omega_C/dt2 - (domega/dt - domega_C/dt) / tau] - dM_g/dt,
+ * d2omega_C/dt2 (full law only) a fourth-order directional difference of
+ * domega_C/dt along the motion, dM_g/dt only when compensated. */
+fmu_status controller_output_rates(void *data, double time, const fmu_instance *instance)
+{
+    controller_data *d = data;
+    const attitude_parameterization *set = attitude_parameterization_of(d->law_set);
+    if (!set) {
+        fmu_log(instance, FMU_ERROR, "law = %d is not 1..4", d->law_set);
+        return FMU_ERROR;
+    }
+    double p[4], p_dot[4], omega_dot[3], omega_relative[3], s[3][3];
+    if (measured_attitude(d, p, instance) != FMU_OK) return FMU_ERROR;
+    modelled_motion(d, set, p, time, p_dot, omega_dot, omega_relative, s);
+    attitude_target target;
+    double phi_s[3];
+    current_target(d, set, time, &target, phi_s);
+    const bool negate = quaternion_target_farther(set, p, &target);
+
+    required_acceleration_at(d, set, p, p_dot, omega_dot, time, negate, 0.0, d->omega_c_rate);
+    double jerk[3] = {0.0, 0.0, 0.0};
+    if (d->law.feedforward) {
+        const double e = RATE_STEP_FRACTION * motion_time_scale(d);
+        double minus2[3], minus1[3], plus1[3], plus2[3];
+        required_acceleration_at(d, set, p, p_dot, omega_dot, time, negate, -2.0 * e, minus2);
+        required_acceleration_at(d, set, p, p_dot, omega_dot, time, negate, -e, minus1);
+        required_acceleration_at(d, set, p, p_dot, omega_dot, time, negate, e, plus1);
+        required_acceleration_at(d, set, p, p_dot, omega_dot, time, negate, 2.0 * e, plus2);
+        for (int i = 0; i < 3; i++) jerk[i] = (minus2[i] - 8.0 * minus1[i] + 8.0 * plus1[i] - plus2[i]) / (12.0 * e);
+    }
+
+    double momentum[3], momentum_rate[3], first[3], second[3], acceleration[3], j_acceleration[3];
+    mat3_mul_vec(d->law.inertia, d->omega, momentum);
+    mat3_mul_vec(d->law.inertia, omega_dot, momentum_rate);
+    vec3_cross(omega_dot, momentum, first);
+    vec3_cross(d->omega, momentum_rate, second);
+    for (int i = 0; i < 3; i++) acceleration[i] = jerk[i] - (omega_dot[i] - d->omega_c_rate[i]) / d->law.tau;
+    mat3_mul_vec(d->law.inertia, acceleration, j_acceleration);
+    double m_g_rate[3] = {0.0, 0.0, 0.0};
+    if (d->law.compensate_gravity_gradient) {
+        gravity_gradient_torque_rate(s, d->law.inertia, d->orbit.n, (reference_frame)d->orbit.reference_frame, time,
+                                     omega_relative, m_g_rate);
+    }
+    for (int i = 0; i < 3; i++) d->m_c_rate[i] = first[i] + second[i] + j_acceleration[i] - m_g_rate[i];
+    return FMU_OK;
 }
 
 /* The controller holds no continuous state: a step only refuses to leave a

@@ -34,8 +34,12 @@ typedef struct {
     law_result result;
     double phi_s[3];             /* rad */
     double attitude_error;       /* rad */
+    /* the output derivatives along the motion */
+    double m_c_rate[3];          /* N.m/s */
+    double omega_c_rate[3];      /* rad/s2 */
     /* derived when leaving initialization mode */
     double lambda_target_unit[4];
+    double inertia_inverse[3][3];   /* of law.inertia */
 } controller_data;
 
 #endif

@@ -8,4 +8,5 @@ const fmu_model FMU_MODEL = {
     .do_step = controller_step,
     .event_indicators = controller_event_indicators,
     .event = controller_event,
+    .output_rates = controller_output_rates,
 };

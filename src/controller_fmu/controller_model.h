@@ -8,6 +8,7 @@
 
 fmu_status controller_start(void *data, double start_time, const fmu_instance *instance);
 fmu_status controller_outputs(void *data, double time, const fmu_instance *instance);
+fmu_status controller_output_rates(void *data, double time, const fmu_instance *instance);
 fmu_status controller_step(void *data, double time, double step, const fmu_instance *instance);
 fmu_status controller_event_indicators(const void *data, double time, double indicators[],
                                        const fmu_instance *instance);

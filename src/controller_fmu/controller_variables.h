@@ -4,7 +4,8 @@
  * names each variable PREFIX "tau", takes its value from the field
  * MEMBER law.tau of FMU_DATA (MEMBER empty, or e.g. controller. where a
  * controller_data is a member) and makes the inputs with CONNECTED_INPUT, a
- * macro with the arguments of FMU_REAL_INPUT. */
+ * macro with the arguments of FMU_REAL_INPUT. M_c and omega_c have rates
+ * (controller_output_rates). */
 #ifndef CONTROLLER_VARIABLES_H
 #define CONTROLLER_VARIABLES_H
 
@@ -28,9 +29,9 @@ enum { CONTROLLER_ATTITUDE_INPUT = GROUP_ATTITUDE, CONTROLLER_RATE_INPUT = GROUP
                 "measured modified Rodrigues parameters, read by law ModifiedRodrigues"), \
     FMU_VECTOR3(CONNECTED_INPUT, PREFIX "omega", MEMBER omega, 0.0, 0.0, 0.0, "rad/s", "deg/s", \
                 CONTROLLER_RATE_INPUT, "measured absolute angular rate, body axes"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "M_c", MEMBER result.m_c, 0.0, 0.0, 0.0, "N.m", NULL, \
+    FMU_RATE_VECTOR3(FMU_REAL_DIFFERENTIABLE_OUTPUT, PREFIX "M_c", MEMBER result.m_c, MEMBER m_c_rate, 0.0, 0.0, 0.0, "N.m", NULL, \
                 CONTROLLER_ATTITUDE_INPUT | CONTROLLER_RATE_INPUT, "control torque, body axes (35), (45), (P.6)"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "omega_c", MEMBER result.omega_c, 0.0, 0.0, 0.0, "rad/s", "deg/s", \
+    FMU_RATE_VECTOR3(FMU_REAL_DIFFERENTIABLE_OUTPUT, PREFIX "omega_c", MEMBER result.omega_c, MEMBER omega_c_rate, 0.0, 0.0, 0.0, "rad/s", "deg/s", \
                 CONTROLLER_ATTITUDE_INPUT, "required rate of the kinematic loop (31), (41), (P.3)"), \
     FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "omega_c_dot", MEMBER result.omega_c_dot, 0.0, 0.0, 0.0, "rad/s2", \
                 "deg/s2", CONTROLLER_ATTITUDE_INPUT | CONTROLLER_RATE_INPUT, \

@@ -1,9 +1,10 @@
-/* The FMI 2.0 functions of co-simulation: stepping, status and input and
- * output derivatives (not provided). */
+/* The FMI 2.0 functions of co-simulation: stepping, status and the input and
+ * output derivatives of rates.c. */
 #include <math.h>
 #include <string.h>
 
 #include "fmi2_layer.h"
+#include "rates.h"
 
 /* Time points closer than this are the same communication point. */
 static double time_tolerance(double time)
@@ -46,6 +47,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     }
     /* outputs are computed when read, and refused there when not finite */
     instance->time = t + h;
+    rates_clear_inputs(instance);
     instance_touch(instance);
     return fmi2_status(status);
 }
@@ -104,24 +106,18 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
     return status_not_available(INSTANCE, "fmi2GetStringStatus", (int)s);
 }
 
-static fmi2Status not_supported(fmu_instance *instance, const char *function, const char *capability)
-{
-    instance_log(instance, FMU_ERROR, "%s: not supported (%s = false)", function, capability);
-    return fmi2_status(instance_status(instance, FMU_ERROR));
-}
+_Static_assert(sizeof(fmi2Integer) == sizeof(int), "fmi2Integer is the core's int");
 
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[])
 {
-    (void)vr, (void)nvr, (void)order, (void)value;
     REQUIRE_STATE(FMI2_SET_REAL_INPUT_DERIVATIVES);
-    return not_supported(INSTANCE, "fmi2SetRealInputDerivatives", "canInterpolateInputs");
+    return fmi2_status(rates_set_inputs(INSTANCE, vr, nvr, order, value, NAME_OF(FMI2_SET_REAL_INPUT_DERIVATIVES)));
 }
 
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                         const fmi2Integer order[], fmi2Real value[])
 {
-    (void)vr, (void)nvr, (void)order, (void)value;
     REQUIRE_STATE(FMI2_GET_REAL_OUTPUT_DERIVATIVES);
-    return not_supported(INSTANCE, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder > 0");
+    return fmi2_status(rates_get_outputs(INSTANCE, vr, nvr, order, value, NAME_OF(FMI2_GET_REAL_OUTPUT_DERIVATIVES)));
 }

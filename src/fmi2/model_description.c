@@ -298,9 +298,12 @@ static void write_model_description(FILE *out, const fmu_model_info *info, bool 
     fprintf(out, " generationTool=\"attitude-fmu model_description\" variableNamingConvention=\"structured\""
                  " numberOfEventIndicators=\"%zu\">\n", info->n_event_indicators);
     write_interface(out, "ModelExchange", "completedIntegratorStepNotNeeded=\"true\"", info, n_sources, sources);
-    write_interface(out, "CoSimulation",
-                    "canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\""
-                    " maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\"", info, n_sources, sources);
+    char co_simulation[200];
+    snprintf(co_simulation, sizeof co_simulation,
+             "canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"%s\""
+             " maxOutputDerivativeOrder=\"%d\" canRunAsynchronuously=\"false\"",
+             fmu_model_has_rates(info, FMU_INPUT) ? "true" : "false", fmu_model_has_rates(info, FMU_OUTPUT));
+    write_interface(out, "CoSimulation", co_simulation, info, n_sources, sources);
     write_units(out, info);
     write_types(out, info, integer_enumerations);
     fputs("  <LogCategories>\n", out);

@@ -51,6 +51,12 @@ typedef struct {
     fmu_role role;
     size_t state_offset;    /* FMU_DERIVATIVE: the offset of its state */
     double nominal;         /* FMU_STATE: its nominal magnitude */
+    /* A Real input the model interpolates over a step, or a Real output whose
+     * first time derivative the model computes: has_rate, and the offset of
+     * that rate (the importer's input derivative, or the output's derivative
+     * along the motion, fmu_model.output_rates) in the model data. */
+    int has_rate;
+    size_t rate_offset;
     const char *description;
 } fmu_variable;
 
@@ -101,7 +107,24 @@ typedef struct {
                                    const fmu_instance *instance);
     /* At an event: re-initialise the states or end the run, as *event says. */
     fmu_status (*event)(void *data, double time, fmu_event *event, const fmu_instance *instance);
+    /* Co-simulation; NULL when no output has a rate. The first time derivative
+     * of every output with has_rate into its rate field, at the current time,
+     * state and inputs. The layer computes the outputs before the call.
+     * (The rate of an interpolated input is the model's to read in do_step:
+     * the input at t in [time, time + step] is value + rate (t - time); the
+     * layer sets it to 0 after every step.) */
+    fmu_status (*output_rates)(void *data, double time, const fmu_instance *instance);
 } fmu_model;
+
+/* Whether a variable of `causality` (FMU_INPUT: the model interpolates its
+ * inputs; FMU_OUTPUT: it gives output derivatives) has a rate. */
+static inline int fmu_model_has_rates(const fmu_model_info *info, fmu_causality causality)
+{
+    for (size_t i = 0; i < info->n_variables; i++) {
+        if (info->variables[i].causality == causality && info->variables[i].has_rate) return 1;
+    }
+    return 0;
+}
 
 /* Each FMU binary links exactly one model, which defines this symbol. */
 extern const fmu_model FMU_MODEL;
@@ -119,11 +142,13 @@ extern const fmu_model FMU_MODEL;
     { .name = NAME, .type = FMU_REAL, .causality = FMU_OUTPUT, \
       .offset = offsetof(FMU_DATA, FIELD), .start = START, .unit = UNIT, \
       .display_unit = DISPLAY, .depends_on = DEPENDS, .description = DESC }
-/* A continuous state: an output, or a local variable seen only by model exchange. */
-#define FMU_REAL_OUTPUT_STATE(NAME, FIELD, NOMINAL, UNIT, DISPLAY, GROUP, DESC) \
+/* A continuous state: an output, or a local variable seen only by model exchange.
+ * The output's rate, in co-simulation, is RATE_FIELD: its derivative (FMU_REAL_DERIVATIVE). */
+#define FMU_REAL_OUTPUT_STATE(NAME, FIELD, RATE_FIELD, NOMINAL, UNIT, DISPLAY, GROUP, DESC) \
     { .name = NAME, .type = FMU_REAL, .causality = FMU_OUTPUT, .role = FMU_STATE, \
       .offset = offsetof(FMU_DATA, FIELD), .nominal = NOMINAL, .unit = UNIT, \
-      .display_unit = DISPLAY, .group = GROUP, .depends_on = GROUP, .description = DESC }
+      .display_unit = DISPLAY, .group = GROUP, .depends_on = GROUP, \
+      .has_rate = 1, .rate_offset = offsetof(FMU_DATA, RATE_FIELD), .description = DESC }
 #define FMU_REAL_LOCAL_STATE(NAME, FIELD, NOMINAL, UNIT, DISPLAY, GROUP, DESC) \
     { .name = NAME, .type = FMU_REAL, .causality = FMU_LOCAL, .role = FMU_STATE, \
       .offset = offsetof(FMU_DATA, FIELD), .nominal = NOMINAL, .unit = UNIT, \
@@ -133,6 +158,18 @@ extern const fmu_model FMU_MODEL;
     { .name = "der(" STATE_NAME ")", .type = FMU_REAL, .causality = FMU_LOCAL, .role = FMU_DERIVATIVE, \
       .offset = offsetof(FMU_DATA, FIELD), .state_offset = offsetof(FMU_DATA, STATE_FIELD), .unit = UNIT, \
       .display_unit = DISPLAY, .depends_on = DEPENDS, .description = DESC }
+/* An input the model interpolates over a step with the rate in RATE_FIELD (1/s times its unit). */
+#define FMU_REAL_INTERPOLATED_INPUT(NAME, FIELD, RATE_FIELD, START, UNIT, DISPLAY, GROUP, DESC) \
+    { .name = NAME, .type = FMU_REAL, .causality = FMU_INPUT, \
+      .offset = offsetof(FMU_DATA, FIELD), .start = START, .unit = UNIT, \
+      .display_unit = DISPLAY, .group = GROUP, .has_rate = 1, .rate_offset = offsetof(FMU_DATA, RATE_FIELD), \
+      .description = DESC }
+/* An output whose first time derivative the model computes into RATE_FIELD. */
+#define FMU_REAL_DIFFERENTIABLE_OUTPUT(NAME, FIELD, RATE_FIELD, START, UNIT, DISPLAY, DEPENDS, DESC) \
+    { .name = NAME, .type = FMU_REAL, .causality = FMU_OUTPUT, \
+      .offset = offsetof(FMU_DATA, FIELD), .start = START, .unit = UNIT, \
+      .display_unit = DISPLAY, .depends_on = DEPENDS, .has_rate = 1, .rate_offset = offsetof(FMU_DATA, RATE_FIELD), \
+      .description = DESC }
 #define FMU_BOOLEAN_PARAMETER(NAME, FIELD, START, DESC) \
     { .name = NAME, .type = FMU_BOOLEAN, .causality = FMU_PARAMETER, \
       .offset = offsetof(FMU_DATA, FIELD), .start = START, .description = DESC }
@@ -152,6 +189,15 @@ extern const fmu_model FMU_MODEL;
     ENTRY(NAME "[2]", FIELD[1], S2, __VA_ARGS__), \
     ENTRY(NAME "[3]", FIELD[2], S3, __VA_ARGS__), \
     ENTRY(NAME "[4]", FIELD[3], S4, __VA_ARGS__)
+/* Vectors of entries with a rate, RATE_FIELD[i] that of FIELD[i]: ENTRY is
+ * FMU_REAL_INTERPOLATED_INPUT or FMU_REAL_DIFFERENTIABLE_OUTPUT. */
+#define FMU_RATE_VECTOR3(ENTRY, NAME, FIELD, RATE_FIELD, S1, S2, S3, ...) \
+    ENTRY(NAME "[1]", FIELD[0], RATE_FIELD[0], S1, __VA_ARGS__), \
+    ENTRY(NAME "[2]", FIELD[1], RATE_FIELD[1], S2, __VA_ARGS__), \
+    ENTRY(NAME "[3]", FIELD[2], RATE_FIELD[2], S3, __VA_ARGS__)
+#define FMU_RATE_VECTOR4(ENTRY, NAME, FIELD, RATE_FIELD, S1, S2, S3, S4, ...) \
+    FMU_RATE_VECTOR3(ENTRY, NAME, FIELD, RATE_FIELD, S1, S2, S3, __VA_ARGS__), \
+    ENTRY(NAME "[4]", FIELD[3], RATE_FIELD[3], S4, __VA_ARGS__)
 /* The derivatives of a vector of states, FIELD[i] that of STATE_FIELD[i]. */
 #define FMU_DERIVATIVE_VECTOR3(NAME, FIELD, STATE_FIELD, ...) \
     FMU_REAL_DERIVATIVE(NAME "[1]", FIELD[0], STATE_FIELD[0], __VA_ARGS__), \

@@ -90,6 +90,7 @@ void instance_touch(fmu_instance *instance)
 {
     instance->outputs_stale = true;
     instance->derivatives_stale = true;
+    instance->rates_stale = true;
 }
 
 const char *instance_state_name(instance_state state)

@@ -64,6 +64,7 @@ struct fmu_instance {
     double stop_time;           /* s */
     bool outputs_stale;         /* inputs, states or time changed since outputs were computed */
     bool derivatives_stale;     /* likewise for the derivatives */
+    bool rates_stale;           /* likewise for the output rates (rates.h) */
     void *data;                 /* model data: model->info->data_size bytes */
     void *rollback;             /* the data before the step under way */
     size_t n_states;            /* the FMU_STATE variables, in table order: */
@@ -94,7 +95,7 @@ fmu_status instance_update_outputs(fmu_instance *instance, const char *function)
  * derivative is not finite (the importer may retry a shorter step). */
 fmu_status instance_update_derivatives(fmu_instance *instance, const char *function);
 
-/* The outputs and the derivatives are to be computed again. */
+/* The outputs, the derivatives and the output rates are to be computed again. */
 void instance_touch(fmu_instance *instance);
 
 /* The status, moving the instance to the error state on FMU_ERROR. */

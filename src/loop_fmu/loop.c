@@ -29,6 +29,11 @@ static fmu_status loop_start(void *data, double start_time, const fmu_instance *
 {
     loop_data *d = data;
     if (!valid_positive(instance, "loopStep", d->loop_step)) return FMU_ERROR;
+    if (d->coupling < LOOP_HOLD || d->coupling > LOOP_EXTRAPOLATE) {
+        fmu_log(instance, FMU_ERROR, "coupling = %d is not 1 (hold), 2 (derivatives) or 3 (extrapolate)", d->coupling);
+        return FMU_ERROR;
+    }
+    d->has_previous = 0;
     const fmu_status plant = from_part("plant", plant_start(&d->plant, start_time, instance), instance);
     const fmu_status controller =
         from_part("controller", controller_start(&d->controller, start_time, instance), instance);
@@ -56,8 +61,35 @@ static fmu_status loop_outputs(void *data, double time, const fmu_instance *inst
     return worse(measured, law);
 }
 
-/* n = ceil(step / loopStep) equal sub-steps, each the exchange at its start,
- * then the plant's step, then the controller's. A discard or an error of a
+/* The slope of the torque over the sub-step from `time`, after the exchange
+ * there: 0 (hold), the controller's dM_c/dt along the motion (derivatives),
+ * or the difference of the last two exchanges (extrapolate; 0 at the first). */
+static fmu_status set_torque_rate(loop_data *d, double time, const fmu_instance *instance)
+{
+    plant_data *plant = &d->plant;
+    memset(plant->m_c_rate, 0, sizeof plant->m_c_rate);
+    if (d->coupling == LOOP_DERIVATIVES) {
+        const fmu_status status =
+            from_part("controller", controller_output_rates(&d->controller, time, instance), instance);
+        if (status > FMU_WARNING) return status;
+        memcpy(plant->m_c_rate, d->controller.m_c_rate, sizeof plant->m_c_rate);
+        return status;
+    }
+    if (d->coupling == LOOP_EXTRAPOLATE) {
+        if (d->has_previous && time > d->previous_time) {
+            for (int i = 0; i < 3; i++) {
+                plant->m_c_rate[i] = (plant->m_c[i] - d->previous_m_c[i]) / (time - d->previous_time);
+            }
+        }
+        memcpy(d->previous_m_c, plant->m_c, sizeof d->previous_m_c);
+        d->previous_time = time;
+        d->has_previous = 1;
+    }
+    return FMU_OK;
+}
+
+/* n = ceil(step / loopStep) equal sub-steps, each the exchange at its start
+ * and the torque's slope (coupling), then the plant's step, then the controller's. A discard or an error of a
  * part ends the step; the layer then restores the whole data. */
 static fmu_status loop_step(void *data, double time, double step, const fmu_instance *instance)
 {
@@ -70,12 +102,23 @@ static fmu_status loop_step(void *data, double time, double step, const fmu_inst
         const double t = time + i * h;
         status = worse(status, loop_outputs(d, t, instance));
         if (status > FMU_WARNING) return status;
+        status = worse(status, set_torque_rate(d, t, instance));
+        if (status > FMU_WARNING) return status;
         status = worse(status, from_part("plant", plant_step(&d->plant, t, h, instance), instance));
         if (status > FMU_WARNING) return status;
         status = worse(status, from_part("controller", controller_step(&d->controller, t, h, instance), instance));
         if (status > FMU_WARNING) return status;
     }
     return status;
+}
+
+/* The output derivatives of both parts after the exchange at `time`. */
+static fmu_status loop_output_rates(void *data, double time, const fmu_instance *instance)
+{
+    loop_data *d = data;
+    const fmu_status plant = from_part("plant", plant_output_rates(&d->plant, time, instance), instance);
+    if (plant > FMU_WARNING) return plant;
+    return worse(plant, from_part("controller", controller_output_rates(&d->controller, time, instance), instance));
 }
 
 /* The layer has made the exchange (loop_outputs) at `time`: M_c is the torque
@@ -123,4 +166,5 @@ const fmu_model FMU_MODEL = {
     .derivatives = loop_derivatives,
     .event_indicators = loop_event_indicators,
     .event = loop_event,
+    .output_rates = loop_output_rates,
 };

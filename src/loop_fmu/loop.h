@@ -1,5 +1,6 @@
 /* AttitudeLoop: SpacecraftPlant and AttitudeController connected Gauss-Seidel
- * every loopStep inside one FMU (docs/MODEL.md, "Co-simulation timing"). Plain
+ * every loopStep inside one FMU, the torque held, interpolated with its
+ * derivative or extrapolated over each sub-step (docs/MODEL.md, "Co-simulation timing"). Plain
  * data only: the generic layer copies it as the FMU state. */
 #ifndef LOOP_H
 #define LOOP_H
@@ -7,11 +8,19 @@
 #include "controller.h"
 #include "plant.h"
 
+/* How the torque is applied over a sub-step (the values of COUPLING_TYPE). */
+typedef enum { LOOP_HOLD = 1, LOOP_DERIVATIVES = 2, LOOP_EXTRAPOLATE = 3 } loop_coupling;
+
 typedef struct {
     plant_data plant;
     controller_data controller;
-    /* parameter */
+    /* parameters */
     double loop_step;            /* s */
+    int coupling;                /* loop_coupling */
+    /* the exchange before, for the slope of LOOP_EXTRAPOLATE */
+    int has_previous;            /* Boolean */
+    double previous_time;        /* s */
+    double previous_m_c[3];      /* N.m */
 } loop_data;
 
 #endif

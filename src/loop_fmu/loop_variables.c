@@ -20,11 +20,20 @@
     FMU_REAL_OUTPUT(NAME, FIELD, START, UNIT, DISPLAY, \
                     ((GROUP) & GROUP_TORQUE ? GROUP_ATTITUDE | GROUP_RATE : (GROUP)), DESC)
 
+/* the plant's torque input, connected inside the loop: its rate is the loop's (loop.c) */
+#define LOOP_CONNECTED_INTERPOLATED_INPUT(NAME, FIELD, RATE_FIELD, START, UNIT, DISPLAY, GROUP, DESC) \
+    LOOP_CONNECTED_INPUT(NAME, FIELD, START, UNIT, DISPLAY, GROUP, DESC)
+
+static const fmu_enum_type *const LOOP_ENUMERATION_TYPES[] = {&PARAMETERIZATION_TYPE, &REFERENCE_FRAME_TYPE,
+                                                               &COUPLING_TYPE};
+
 static const fmu_variable VARIABLES[] = {
     FMU_REAL_PARAMETER("loopStep", loop_step, 0.01, "s", NULL,
                        "internal communication step of the plant-controller exchange; each communication step is "
                        "cut into equal sub-steps no longer, > 0"),
-    PLANT_VARIABLE_TABLE("plant.", plant., LOOP_CONNECTED_INPUT),
+    FMU_ENUMERATION_PARAMETER("coupling", coupling, LOOP_HOLD, COUPLING_TYPE,
+                              "how the torque M_c is applied over each sub-step"),
+    PLANT_VARIABLE_TABLE("plant.", plant., LOOP_CONNECTED_INTERPOLATED_INPUT),
     CONTROLLER_VARIABLE_TABLE("controller.", controller., LOOP_CONNECTED_INPUT),
 };
 
@@ -32,15 +41,15 @@ const fmu_model_info FMU_MODEL_INFO = {
     .model_identifier = "AttitudeLoop",
     .guid = MODEL_GUID,
     .description = "SpacecraftPlant and AttitudeController in closed loop as one FMU: the controller's torque "
-                   "sampled every loopStep from the plant's attitude and rate (Gauss-Seidel) and held in "
-                   "co-simulation, that of the current state at every instant in model exchange "
+                   "sampled every loopStep from the plant's attitude and rate (Gauss-Seidel) and held, "
+                   "interpolated or extrapolated over it (coupling) in co-simulation, that of the current state at every instant in model exchange "
                    "(Volosov & Shevchenko 2021)",
     .default_stop_time = 100.0,
     .default_step_size = 0.1,
     .data_size = sizeof(loop_data),
     .variables = VARIABLES,
     .n_variables = FMU_COUNT(VARIABLES),
-    .enum_types = ENUMERATION_TYPES,
-    .n_enum_types = FMU_COUNT(ENUMERATION_TYPES),
+    .enum_types = LOOP_ENUMERATION_TYPES,
+    .n_enum_types = FMU_COUNT(LOOP_ENUMERATION_TYPES),
     .n_event_indicators = PLANT_EVENT_INDICATORS + CONTROLLER_EVENT_INDICATORS,
 };

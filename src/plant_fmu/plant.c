@@ -18,12 +18,20 @@
  * back to unit norm (docs/MODEL.md, "Model exchange"). */
 #define QUATERNION_NORM_RATE 1.0
 
+/* What the right-hand side reads: the plant, and the start of the step, from
+ * which the torque M_c + dM_c/dt (t - t_k) is interpolated (held when the rate is 0). */
+typedef struct {
+    const plant_data *plant;
+    double step_start;   /* s */
+} plant_rhs_context;
+
 /* The right-hand side of the plant, x = (p, omega): the kinematics
  * k dp/dt = B(p) [omega - S(p) omega0] (12), (13), (19), (25) and
  * Euler's equation J domega/dt = M_c + M_g - [omega x] J omega (28). */
 static void plant_rhs(double time, const double x[], double x_dot[], const void *context)
 {
-    const plant_data *d = context;
+    const plant_rhs_context *c = context;
+    const plant_data *d = c->plant;
     const attitude_parameterization *set = attitude_parameterization_of(d->parameterization);
     const double *omega = &x[set->size];
     double s[3][3], s_omega0[3], omega_relative[3];
@@ -37,7 +45,8 @@ static void plant_rhs(double time, const double x[], double x_dot[], const void 
         gravity_gradient_torque(s, d->inertia, d->n, (reference_frame)d->reference_frame, time, torque);
     }
     gyroscopic_torque(d->inertia, omega, gyroscopic);
-    for (int i = 0; i < 3; i++) torque[i] += d->m_c[i] - gyroscopic[i];
+    const double elapsed = time - c->step_start;
+    for (int i = 0; i < 3; i++) torque[i] += d->m_c[i] + d->m_c_rate[i] * elapsed - gyroscopic[i];
     mat3_mul_vec(d->inertia_inverse, torque, &x_dot[set->size]);
 }
 
@@ -190,9 +199,10 @@ fmu_status plant_step(void *data, double time, double step, const fmu_instance *
     double x[RK4_MAX_STATES];
     memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
     memcpy(&x[set->size], d->omega, sizeof d->omega);
+    const plant_rhs_context context = {d, time};
     for (int i = 0; i < n_steps; i++) {
         const double t = time + i * h;
-        rk4_step(plant_rhs, d, size, t, h, x);
+        rk4_step(plant_rhs, &context, size, t, h, x);
         if (!state_finite(x, size, t + h, instance)) return FMU_ERROR;
         plant_project(d, x);
         const fmu_status singular = plant_singular(d, x, t + h, FMU_DISCARD, instance);
@@ -200,6 +210,41 @@ fmu_status plant_step(void *data, double time, double step, const fmu_instance *
     }
     memcpy(d->attitude, x, (size_t)set->size * sizeof(double));
     memcpy(d->omega, &x[set->size], sizeof d->omega);
+    return FMU_OK;
+}
+
+/* The outputs' derivatives along the motion: each attitude output's
+ * kinematics (12), (13), (19), (25) at the relative rate omega - S omega0,
+ * domega/dt from Euler's equation (28) under the torque M_c given, and the
+ * rate of M_g (docs/MODEL.md, "Input and output derivatives"). */
+fmu_status plant_output_rates(void *data, double time, const fmu_instance *instance)
+{
+    plant_data *d = data;
+    const attitude_parameterization *set = attitude_parameterization_of(d->parameterization);
+    if (!set) {
+        fmu_log(instance, FMU_ERROR, "parameterization = %d is not 1..4", d->parameterization);
+        return FMU_ERROR;
+    }
+    double x[RK4_MAX_STATES], x_dot[RK4_MAX_STATES];
+    memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
+    memcpy(&x[set->size], d->omega, sizeof d->omega);
+    const plant_rhs_context context = {d, time};
+    plant_rhs(time, x, x_dot, &context);
+    memcpy(d->omega_dot, &x_dot[set->size], sizeof d->omega_dot);
+
+    double s[3][3], s_omega0[3], omega_relative[3];
+    set->dcm(d->attitude, s);
+    mat3_mul_vec(s, d->omega0, s_omega0);
+    for (int i = 0; i < 3; i++) omega_relative[i] = d->omega[i] - s_omega0[i];
+    attitude_rate(&ATTITUDE_EULER312_SET, d->phi, omega_relative, d->phi_rate);
+    attitude_rate(&ATTITUDE_QUATERNION_SET, d->lambda, omega_relative, d->lambda_rate);
+    attitude_rate(&ATTITUDE_RODRIGUES_SET, d->q, omega_relative, d->q_rate);
+    attitude_rate(&ATTITUDE_MRP_SET, d->sigma, omega_relative, d->sigma_rate);
+    memset(d->m_g_rate, 0, sizeof d->m_g_rate);
+    if (d->gravity_gradient) {
+        gravity_gradient_torque_rate(s, d->inertia, d->n, (reference_frame)d->reference_frame, time, omega_relative,
+                                     d->m_g_rate);
+    }
     return FMU_OK;
 }
 
@@ -218,7 +263,8 @@ fmu_status plant_derivatives(void *data, double time, const fmu_instance *instan
     double x[RK4_MAX_STATES], x_dot[RK4_MAX_STATES];
     memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
     memcpy(&x[set->size], d->omega, sizeof d->omega);
-    plant_rhs(time, x, x_dot, d);
+    const plant_rhs_context context = {d, time};
+    plant_rhs(time, x, x_dot, &context);
     d->attitude_dot[3] = 0.0;
     memcpy(d->attitude_dot, x_dot, (size_t)set->size * sizeof(double));
     memcpy(d->omega_dot, &x_dot[set->size], sizeof d->omega_dot);

@@ -6,8 +6,9 @@
 #define PLANT_H
 
 typedef struct {
-    /* input */
+    /* input, and its slope over the step (the importer's input derivative, 0: held) */
     double m_c[3];               /* N.m, body axes */
+    double m_c_rate[3];          /* N.m/s */
     /* parameters */
     double inertia[3][3];        /* kg.m2 */
     double mu;                   /* m3/s2 */
@@ -35,6 +36,12 @@ typedef struct {
     double q[3];
     double sigma[3];
     double m_g[3];               /* N.m */
+    /* the outputs' time derivatives (co-simulation's output derivatives; omega's is omega_dot) */
+    double phi_rate[3];          /* rad/s */
+    double lambda_rate[4];       /* 1/s */
+    double q_rate[3];            /* 1/s */
+    double sigma_rate[3];        /* 1/s */
+    double m_g_rate[3];          /* N.m/s */
     /* derived when leaving initialization mode */
     double inertia_inverse[3][3];
     double n;                    /* orbit rate, rad/s */

@@ -9,4 +9,5 @@ const fmu_model FMU_MODEL = {
     .derivatives = plant_derivatives,
     .event_indicators = plant_event_indicators,
     .event = plant_event,
+    .output_rates = plant_output_rates,
 };

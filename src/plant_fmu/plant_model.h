@@ -9,6 +9,7 @@
 fmu_status plant_start(void *data, double start_time, const fmu_instance *instance);
 fmu_status plant_outputs(void *data, double time, const fmu_instance *instance);
 fmu_status plant_step(void *data, double time, double step, const fmu_instance *instance);
+fmu_status plant_output_rates(void *data, double time, const fmu_instance *instance);
 fmu_status plant_derivatives(void *data, double time, const fmu_instance *instance);
 fmu_status plant_event_indicators(const void *data, double time, double indicators[], const fmu_instance *instance);
 fmu_status plant_event(void *data, double time, fmu_event *event, const fmu_instance *instance);

@@ -6,7 +6,7 @@
 
 #define FMU_DATA plant_data
 
-static const fmu_variable VARIABLES[] = {PLANT_VARIABLE_TABLE("", , FMU_REAL_INPUT)};
+static const fmu_variable VARIABLES[] = {PLANT_VARIABLE_TABLE("", , FMU_REAL_INTERPOLATED_INPUT)};
 
 const fmu_model_info FMU_MODEL_INFO = {
     .model_identifier = "SpacecraftPlant",

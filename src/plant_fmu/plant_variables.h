@@ -4,7 +4,7 @@
  * variable PREFIX "M_c", takes its value from the field MEMBER m_c of FMU_DATA
  * (MEMBER empty, or e.g. plant. where a plant_data is a member) and makes
  * the inputs with CONNECTED_INPUT, a macro with the arguments of
- * FMU_REAL_INPUT. */
+ * FMU_REAL_INTERPOLATED_INPUT. Every output has a rate (plant_output_rates). */
 #ifndef PLANT_VARIABLES_H
 #define PLANT_VARIABLES_H
 
@@ -18,19 +18,19 @@
 enum { PLANT_TORQUE_INPUT = GROUP_TORQUE };
 
 #define PLANT_VARIABLE_TABLE(PREFIX, MEMBER, CONNECTED_INPUT) \
-    FMU_VECTOR3(CONNECTED_INPUT, PREFIX "M_c", MEMBER m_c, 0.0, 0.0, 0.0, "N.m", NULL, PLANT_TORQUE_INPUT, \
+    FMU_RATE_VECTOR3(CONNECTED_INPUT, PREFIX "M_c", MEMBER m_c, MEMBER m_c_rate, 0.0, 0.0, 0.0, "N.m", NULL, PLANT_TORQUE_INPUT, \
                 "control torque, body axes"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "Phi", MEMBER phi, 0.0, 0.0, 0.0, "rad", "deg", GROUP_ATTITUDE, \
+    FMU_RATE_VECTOR3(FMU_REAL_DIFFERENTIABLE_OUTPUT, PREFIX "Phi", MEMBER phi, MEMBER phi_rate, 0.0, 0.0, 0.0, "rad", "deg", GROUP_ATTITUDE, \
                 "Euler-Krylov angles (gamma, psi, theta), order 3-1-2"), \
-    FMU_VECTOR4(FMU_REAL_OUTPUT, PREFIX "Lambda", MEMBER lambda, 0.0, 0.0, 0.0, 0.0, "1", NULL, GROUP_ATTITUDE, \
+    FMU_RATE_VECTOR4(FMU_REAL_DIFFERENTIABLE_OUTPUT, PREFIX "Lambda", MEMBER lambda, MEMBER lambda_rate, 0.0, 0.0, 0.0, 0.0, "1", NULL, GROUP_ATTITUDE, \
                 "quaternion (lambda0, lambda1, lambda2, lambda3), scalar first"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "q", MEMBER q, 0.0, 0.0, 0.0, "1", NULL, GROUP_ATTITUDE, \
+    FMU_RATE_VECTOR3(FMU_REAL_DIFFERENTIABLE_OUTPUT, PREFIX "q", MEMBER q, MEMBER q_rate, 0.0, 0.0, 0.0, "1", NULL, GROUP_ATTITUDE, \
                 "classical Rodrigues parameters"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "sigma", MEMBER sigma, 0.0, 0.0, 0.0, "1", NULL, GROUP_ATTITUDE, \
+    FMU_RATE_VECTOR3(FMU_REAL_DIFFERENTIABLE_OUTPUT, PREFIX "sigma", MEMBER sigma, MEMBER sigma_rate, 0.0, 0.0, 0.0, "1", NULL, GROUP_ATTITUDE, \
                 "modified Rodrigues parameters, |sigma| <= 1"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT_STATE, PREFIX "omega", MEMBER omega, 0.01, 0.01, 0.01, "rad/s", "deg/s", GROUP_RATE, \
+    FMU_RATE_VECTOR3(FMU_REAL_OUTPUT_STATE, PREFIX "omega", MEMBER omega, MEMBER omega_dot, 0.01, 0.01, 0.01, "rad/s", "deg/s", GROUP_RATE, \
                 "absolute angular rate, body axes (a continuous state)"), \
-    FMU_VECTOR3(FMU_REAL_OUTPUT, PREFIX "M_g", MEMBER m_g, 0.0, 0.0, 0.0, "N.m", NULL, GROUP_ATTITUDE, \
+    FMU_RATE_VECTOR3(FMU_REAL_DIFFERENTIABLE_OUTPUT, PREFIX "M_g", MEMBER m_g, MEMBER m_g_rate, 0.0, 0.0, 0.0, "N.m", NULL, GROUP_ATTITUDE, \
                 "gravity-gradient torque, body axes"), \
     FMU_MATRIX33_DIAGONAL(FMU_REAL_PARAMETER, PREFIX "J", MEMBER inertia, 1.0, "kg.m2", NULL, \
                           "inertia tensor about the centre of mass, body axes (symmetric, positive definite)"), \

@@ -1,5 +1,5 @@
-/* The FMI enumeration types the models share. Their values are those of
- * attitude_set (attitude.h) and reference_frame (dynamics.h). */
+/* The FMI enumeration types of the models. Their values are those of
+ * attitude_set (attitude.h), reference_frame (dynamics.h) and loop_coupling (loop.h). */
 #ifndef ENUMERATIONS_H
 #define ENUMERATIONS_H
 
@@ -8,7 +8,10 @@
 extern const fmu_enum_type PARAMETERIZATION_TYPE;
 extern const fmu_enum_type REFERENCE_FRAME_TYPE;
 
-/* Both, in the order every FMU declares them. */
+/* The values of loop_coupling (loop.h): AttitudeLoop's coupling parameter. */
+extern const fmu_enum_type COUPLING_TYPE;
+
+/* The first two, in the order every FMU declares them. */
 extern const fmu_enum_type *const ENUMERATION_TYPES[2];
 
 #endif
