@@ -71,7 +71,7 @@ from pathlib import Path
 import numpy as np
 from fmpy.fmi2 import fmi2Discard
 
-from .master import (Master, ParameterError, SetupError, SimulationStopped, convert,
+from .master import (COUPLINGS, Master, ParameterError, SetupError, SimulationStopped, convert,
                      settable_variable, split_name)
 from .metrics import summarize
 from .scenario import ORDERINGS, load_scenario
@@ -115,10 +115,12 @@ class RunOptions:
     stop_time: float | None = None
     ordering: str | None = None
     record_interval: int | None = None
+    coupling: str | None = None     # one of master.COUPLINGS; None: hold
 
     def as_dict(self):
         return {"step_size": self.step_size, "stop_time": self.stop_time,
-                "ordering": self.ordering, "record_interval": self.record_interval}
+                "ordering": self.ordering, "record_interval": self.record_interval,
+                "coupling": self.coupling}
 
 
 @dataclass
@@ -543,6 +545,8 @@ def run_batch(scenario, specs, options=None, workers=None, scheduler=None, progr
         raise ValueError("Two runs of the batch have the same index.")
     if options.ordering is not None and options.ordering not in ORDERINGS:
         raise ValueError(f"ordering {options.ordering!r} is not one of {', '.join(ORDERINGS)}.")
+    if options.coupling is not None and options.coupling not in COUPLINGS:
+        raise ValueError(f"coupling {options.coupling!r} is not one of {', '.join(COUPLINGS)}.")
     scenario = _scenario_of(scenario)
     started = _time.perf_counter()
     rows, interrupted = [], False

@@ -23,7 +23,7 @@ from pathlib import Path
 
 from .batch import (STATUSES, MonteCarloRanges, RunOptions, default_workers, montecarlo_specs,
                     parse_range, parse_vary, run_batch, sweep_specs, write_csv, write_parquet)
-from .master import parse_assignment
+from .master import COUPLINGS, parse_assignment
 from .scenario import ORDERINGS, load_scenario
 
 EXIT_INTERRUPTED = 130
@@ -93,6 +93,10 @@ def _common_options(parser):
                         help="stop time in s (default: the scenario's)")
     parser.add_argument("--ordering", choices=ORDERINGS,
                         help="exchange order (default: the scenario's)")
+    parser.add_argument("--coupling", choices=COUPLINGS,
+                        help="how the torque is applied over a step: held (hold, the default), "
+                             "interpolated with the controller's derivative (derivatives) or "
+                             "extrapolated from the last two points (extrapolate)")
     parser.add_argument("--record-interval", type=int, metavar="N",
                         help="record every N-th communication point, which the metrics are "
                              "computed from (default: the scenario's)")
@@ -140,7 +144,8 @@ def _montecarlo(arguments):
 def _run(arguments, command, specs, described, scenario=None):
     scenario = scenario or load_scenario(arguments.scenario)
     options = RunOptions(step_size=arguments.step, stop_time=arguments.stop,
-                         ordering=arguments.ordering, record_interval=arguments.record_interval)
+                         ordering=arguments.ordering, record_interval=arguments.record_interval,
+                         coupling=arguments.coupling)
     out = arguments.out or Path("results") / f"{scenario.name}-{command}"
     reporter = Progress(arguments.progress, f"{scenario.name} {command}", len(specs))
     try:
@@ -160,6 +165,7 @@ def _run(arguments, command, specs, described, scenario=None):
         "command": command, "scenario": scenario.name, **described,
         "set": arguments.set, "step": arguments.step, "stop": arguments.stop,
         "ordering": arguments.ordering, "record_interval": arguments.record_interval,
+        "coupling": arguments.coupling or "hold",
         "runs_planned": batch.runs, "runs_done": len(batch.rows), "counts": counts,
         "interrupted": batch.interrupted, "wall_time_s": round(batch.wall_time, 3),
         "workers": batch.workers, "scheduler": arguments.scheduler,

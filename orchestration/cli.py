@@ -10,7 +10,7 @@ from tqdm import tqdm
 
 from .batch_cli import add_batch_commands
 from .compare import compare_files
-from .master import Master, SetupError, SimulationStopped, parse_assignment
+from .master import COUPLINGS, Master, SetupError, SimulationStopped, parse_assignment
 from .metrics import SETTLING_FRACTION, summarize
 from .plots import plot_result
 from .scenario import ORDERINGS, load_scenario, scenario_names
@@ -64,6 +64,11 @@ def _parser():
                           "scenario's, gauss-seidel)")
     run.add_argument("--record-interval", type=int, metavar="N",
                      help="record every N-th communication point (default: the scenario's)")
+    run.add_argument("--coupling", choices=COUPLINGS, default="hold",
+                     help="how the torque is applied over a communication step: held at its "
+                          "value at t_k (hold, the default), interpolated with the controller's "
+                          "derivative dM_c/dt (derivatives, an O(H^2) error) or with the slope of "
+                          "the last two points (extrapolate)")
     run.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                      help="folder for the CSV and the figures (default: results)")
     run.set_defaults(command=_run)
@@ -111,7 +116,8 @@ def _run(arguments):
         try:
             result = master.run(step_size=arguments.step, stop_time=arguments.stop,
                                 parameters=overrides, ordering=arguments.ordering,
-                                record_interval=arguments.record_interval, progress=progress)
+                                record_interval=arguments.record_interval, progress=progress,
+                                coupling=arguments.coupling)
         except SimulationStopped as stopped:
             result, stop = stopped.result, stopped
         finally:
@@ -120,11 +126,13 @@ def _run(arguments):
 
     for message in result.messages:
         print(message, file=sys.stderr)
+    for note in result.notes:
+        print(f"note: {note}", file=sys.stderr)
     arguments.out.mkdir(parents=True, exist_ok=True)
     csv = arguments.out / f"{scenario.name}.csv"
     write_csv(csv, result.values)
     print(f"{scenario.name}: {len(result.values)} rows, H = {result.step_size:g} s, "
-          f"{result.ordering}, in {elapsed:.2f} s of wall time")
+          f"{result.ordering}, coupling {result.coupling}, in {elapsed:.2f} s of wall time")
     if stop is not None:
         print(f"stopped early: {stop.reason}")
     if len(result.values) == 0:

@@ -13,6 +13,20 @@ connected inputs and then steps every FMU from t_k to t_k + H:
 Before the loop, in initialization mode, the Gauss–Seidel exchange is made once so that
 the inputs at t0 are consistent under both orderings.
 
+Coupling: how an input is applied over [t_k, t_k + H] (docs/MODEL.md, "Input and output
+derivatives"):
+
+- hold (default): the value set at t_k, held (zero-order hold);
+- derivatives: after each exchange, the first derivative of every connected output
+  (fmi2GetRealOutputDerivatives) goes to its input (fmi2SetRealInputDerivatives), which the
+  FMU interpolates over the step: value + derivative · (t − t_k);
+- extrapolate: the slope of the input from its last two communication points,
+  (u_k − u_{k−1}) / H (0 at the first), set likewise, for FMUs that give no derivatives.
+
+A connection whose input's FMU cannot interpolate (canInterpolateInputs = false), or under
+derivatives whose output's FMU gives none (maxOutputDerivativeOrder = 0), is held; each
+such connection is named once in Result.notes (and the log).
+
 Results: every `record_interval`-th communication point (and the last one) is recorded in
 a preallocated NumPy structured array with the field "time" (s) and one field per Real
 output of every FMU, in SI units: the values exchanged at that point. A field is named
@@ -39,10 +53,11 @@ the FMU, the function, the time and the FMU's log messages, and carries the resu
 to the last communication point reached.
 """
 
+import logging
 import math
 import shutil
 from ctypes import POINTER, byref, c_double, c_int, c_size_t, c_void_p, cast
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 
@@ -60,6 +75,10 @@ from .scenario import ORDERINGS, load_scenario
 STATUS_NAMES = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending")
 
 PROGRESS_UPDATES = 100   # calls of the progress callback per run
+
+COUPLINGS = ("hold", "derivatives", "extrapolate")
+
+LOG = logging.getLogger(__name__)
 
 
 class ParameterError(ValueError):
@@ -128,6 +147,8 @@ class Result:
     record_interval: int
     parameters: dict
     messages: list
+    coupling: str = "hold"
+    notes: list = field(default_factory=list)   # the connections held under another coupling
 
 
 class Model:
@@ -165,7 +186,7 @@ class Master:
         self.models = {}
         self.last_messages = []
         self._instances = {}    # component name -> _Instance, from the first run on
-        self._loops = {}        # ordering -> _Loop, built on the first run in that ordering
+        self._loops = {}        # (ordering, coupling) -> _Loop, built on its first run
         try:
             for component in self.scenario.components:
                 self.models[component.name] = Model(self._fmu_file(component))
@@ -191,7 +212,7 @@ class Master:
         self.models = {}
 
     def run(self, step_size=None, stop_time=None, parameters=None, ordering=None,
-            record_interval=None, progress=None):
+            record_interval=None, progress=None, coupling=None):
         """Simulate from the scenario's start time to `stop_time`.
 
         step_size: communication step H (s); stop_time (s); ordering: "gauss-seidel" or
@@ -199,7 +220,8 @@ class Master:
         the scenario's. parameters: overrides of the scenario's parameter values in SI
         units, {"controller.tau": 0.2, "plant.referenceFrame": "inertial", ...}.
         progress: called as progress(steps done, steps in all) about PROGRESS_UPDATES
-        times during the run.
+        times during the run. coupling: one of COUPLINGS (see the module's docstring),
+        default hold.
 
         Returns a Result. Raises, before the run, ParameterError for a bad parameter name or
         value and SetupError when an FMU fails to initialize (e.g. refuses a combination of
@@ -218,6 +240,9 @@ class Master:
                              ": pass step_size and stop_time (CLI: --step, --stop).")
         if ordering not in ORDERINGS:
             raise ValueError(f"ordering {ordering!r} is not one of {', '.join(ORDERINGS)}.")
+        coupling = "hold" if coupling is None else coupling
+        if coupling not in COUPLINGS:
+            raise ValueError(f"coupling {coupling!r} is not one of {', '.join(COUPLINGS)}.")
         if record_interval < 1 or int(record_interval) != record_interval:
             raise ValueError(f"record_interval must be a whole number >= 1, not {record_interval}.")
         record_interval = int(record_interval)
@@ -227,7 +252,7 @@ class Master:
         self.last_messages = messages = []
         _route_messages_here()
         try:
-            loop = self._initialized_loop(stop_time, values, ordering)
+            loop = self._initialized_loop(stop_time, values, ordering, coupling)
             recorded, failure = loop.run(scenario.start_time, step_size, n_steps,
                                          record_interval, progress)
         finally:
@@ -242,7 +267,9 @@ class Master:
             record_interval=record_interval,
             parameters={f"{name}.{variable}": value
                         for name, pairs in values.items() for variable, value in pairs},
-            messages=messages)
+            messages=messages,
+            coupling=coupling,
+            notes=list(loop.notes))
         if failure is not None:
             raise SimulationStopped(*failure, result)
         return result
@@ -274,11 +301,11 @@ class Master:
                 values[c.name][name] = convert(model, c.name, name, parameter.value)
         return values
 
-    def _initialized_loop(self, stop_time, values, ordering):
+    def _initialized_loop(self, stop_time, values, ordering, coupling):
         """Make every instance ready for a run (see _Instance.start_run), set up the
         experiment up to stop_time (s) with the parameter values {component: [(variable,
         value)]}, initialize it with the Gauss–Seidel exchange; returns the loop of
-        `ordering`, ready to run."""
+        `ordering` and `coupling`, ready to run."""
         instances = []
         for component in self.scenario.components:
             instance = self._instances.get(component.name)
@@ -289,9 +316,11 @@ class Master:
             instances.append(instance)
         for instance in instances:
             instance.setup(self.scenario.start_time, stop_time, values[instance.name])
-        loop = self._loops.get(ordering)
+        loop = self._loops.get((ordering, coupling))
         if loop is None:
-            loop = self._loops[ordering] = _Loop(instances, self.links, ordering)
+            loop = self._loops[ordering, coupling] = _Loop(instances, self.links, ordering, coupling)
+            for note in loop.notes:
+                LOG.info("%s: %s", self.scenario.name, note)
         for instance in instances:
             instance.call("enterInitializationMode")
         loop.initialize()
@@ -494,8 +523,9 @@ class _Instance:
         # the loop's functions: the library's, as new function objects without fmpy's
         # argtypes (restype c_int), called with ctypes arguments of the exact C types
         dll = self.slave.dll
-        self.get_real, self.set_real, self.do_step = (
-            dll[function] for function in ("fmi2GetReal", "fmi2SetReal", "fmi2DoStep"))
+        self.get_real, self.set_real, self.do_step, self.get_derivatives, self.set_derivatives = (
+            dll[function] for function in ("fmi2GetReal", "fmi2SetReal", "fmi2DoStep",
+                                           "fmi2GetRealOutputDerivatives", "fmi2SetRealInputDerivatives"))
         # NULL until instantiated; set in place, so that the loop's arguments follow it
         self.component = c_void_p()
 
@@ -598,12 +628,16 @@ class _Instance:
 
 
 class _Loop:
-    """The communication loop of one ordering over the Master's instances, with every
-    argument of its FMI calls built once. A call is (C function, its arguments, instance);
-    the loop runs lists of them and stops at the first status above fmi2Warning."""
+    """The communication loop of one ordering and coupling over the Master's instances, with
+    every argument of its FMI calls built once. A call is (C function, its arguments,
+    instance); the loop runs lists of them and stops at the first status above fmi2Warning.
 
-    def __init__(self, instances, links, ordering):
+    notes: the connections held although the coupling is not hold, and why."""
+
+    def __init__(self, instances, links, ordering, coupling):
         by_name = {instance.name: instance for instance in instances}
+        self.time = c_double()          # t_k (s), set at every communication point
+        self.step_size = c_double()     # H (s), set at every run
 
         # the record row: time, then every Real output of every instance
         outputs = {instance.name: [v for v in instance.model.description.modelVariables
@@ -618,32 +652,52 @@ class _Loop:
                                            self.row, offset))
             offset += len(outputs[instance.name])
 
-        # one buffer per link: a get from its start component, a set of its end component
+        # one buffer per link: a get from its start component, a set of its end component;
+        # unless the link is held, a rate buffer too: the start's output derivatives or the
+        # slope of the last two points (rate_gets), set as the end's input derivatives
         self.buffers = []
-        gets, sets = {}, {}
+        self.notes = []
+        self.slopes = []
+        gets, sets, rate_gets, rate_sets = {}, {}, {}, {}
         for (start, end), pairs in links.items():
             buffer = np.zeros(len(pairs))
             self.buffers.append(buffer)
+            outputs, inputs = [p[0] for p in pairs], [p[1] for p in pairs]
             gets.setdefault(start, []).append(
-                self._call(by_name[start], by_name[start].get_real, [p[0] for p in pairs],
-                           buffer, 0))
+                self._call(by_name[start], by_name[start].get_real, outputs, buffer, 0))
             sets.setdefault(start, []).append(
-                self._call(by_name[end], by_name[end].set_real, [p[1] for p in pairs],
-                           buffer, 0))
+                self._call(by_name[end], by_name[end].set_real, inputs, buffer, 0))
+            held = _held_because(by_name[start], by_name[end], coupling)
+            if held is not None:
+                if coupling != "hold":
+                    self.notes.append(f"{start} -> {end} ({', '.join(v.name for v in inputs)}) "
+                                      f"held under coupling {coupling}: {held}")
+                continue
+            rate = np.zeros(len(pairs))
+            self.buffers.append(rate)
+            if coupling == "derivatives":
+                rate_get = self._call(by_name[start], by_name[start].get_derivatives, outputs,
+                                      rate, 0, orders=True)
+            else:
+                slope = _Slope(buffer, rate, self.step_size)
+                self.slopes.append(slope)
+                rate_get = (slope.update, (), None)
+            rate_gets.setdefault(start, []).append(rate_get)
+            rate_sets.setdefault(start, []).append(
+                self._call(by_name[end], by_name[end].set_derivatives, inputs, rate, 0, orders=True))
 
         names = list(by_name)
         self.gauss_seidel = [c for n in names for c in gets.get(n, []) + sets.get(n, [])]
         if ordering == "gauss-seidel":
-            exchange = self.gauss_seidel
-            exchange_and_record = self.gauss_seidel + record_calls
+            exchange = [c for n in names for c in gets.get(n, []) + sets.get(n, []) +
+                        rate_gets.get(n, []) + rate_sets.get(n, [])]
+            exchange_and_record = exchange + record_calls
         else:
-            all_gets = [c for n in names for c in gets.get(n, [])]
-            all_sets = [c for n in names for c in sets.get(n, [])]
+            all_gets = [c for n in names for c in gets.get(n, []) + rate_gets.get(n, [])]
+            all_sets = [c for n in names for c in sets.get(n, []) + rate_sets.get(n, [])]
             exchange = all_gets + all_sets
             exchange_and_record = all_gets + record_calls + all_sets
 
-        self.time = c_double()          # t_k (s), set at every communication point
-        self.step_size = c_double()     # H (s), set at every run
         self.recorder = _Recorder(self.row, self.time)
         record = (self.recorder.record, (), None)
         steps = [(instance.do_step, (instance.component, self.time, self.step_size, _TRUE),
@@ -654,13 +708,18 @@ class _Loop:
         self.record_last = exchange_and_record + [record]
 
     @staticmethod
-    def _call(instance, function, variables, buffer, offset):
-        """The call of `function` (fmi2GetReal or fmi2SetReal of `instance`) getting or
+    def _call(instance, function, variables, buffer, offset, orders=False):
+        """The call of `function` (fmi2GetReal or fmi2SetReal of `instance`; with orders,
+        fmi2GetRealOutputDerivatives or fmi2SetRealInputDerivatives of order 1) getting or
         setting `variables` from or into buffer[offset:]. The tuple holds the value
-        reference array; `buffer` must outlive it."""
-        references = (fmi2ValueReference * len(variables))(*[v.valueReference for v in variables])
+        reference (and order) arrays; `buffer` must outlive it."""
+        n = len(variables)
+        references = (fmi2ValueReference * n)(*[v.valueReference for v in variables])
         pointer = cast(c_void_p(buffer.ctypes.data + offset * buffer.itemsize), POINTER(c_double))
-        arguments = (instance.component, references, c_size_t(len(variables)), pointer)
+        if orders:
+            arguments = (instance.component, references, c_size_t(n), (c_int * n)(*[1] * n), pointer)
+        else:
+            arguments = (instance.component, references, c_size_t(n), pointer)
         return function, arguments, instance
 
     def initialize(self):
@@ -682,6 +741,8 @@ class _Loop:
         values = np.zeros(n_rows, dtype=[(name, np.float64) for name in self.columns])
         recorder = self.recorder
         recorder.start(values.view(np.float64).reshape(n_rows, len(self.columns)))
+        for slope in self.slopes:
+            slope.start()
         self.step_size.value = step_size
         current_time = self.time
         step, record_and_step, record_last = self.step, self.record_and_step, self.record_last
@@ -705,6 +766,44 @@ class _Loop:
         if progress is not None:
             progress(n_steps, n_steps)
         return values, None
+
+
+def _held_because(start, end, coupling):
+    """Why the link from instance `start` to `end` is held under `coupling`, or None."""
+    if coupling == "hold":
+        return "hold"
+    if not end.model.description.coSimulation.canInterpolateInputs:
+        return f"{end.name} cannot interpolate its inputs (canInterpolateInputs = false)"
+    if coupling == "derivatives" and not start.model.description.coSimulation.maxOutputDerivativeOrder:
+        return f"{start.name} gives no output derivatives (maxOutputDerivativeOrder = 0)"
+    return None
+
+
+class _Slope:
+    """The call of the loop that estimates the slope of a link's values from its last two
+    communication points, (u_k - u_{k-1}) / H, into `rate` (0 at the first point)."""
+
+    def __init__(self, values, rate, step_size):
+        self.values = values
+        self.rate = rate
+        self.step_size = step_size    # the loop's c_double H
+        self.previous = np.zeros_like(values)
+        self.has_previous = False
+
+    def start(self):
+        """Forget the points of the last run."""
+        self.has_previous = False
+
+    def update(self):
+        """Returns fmi2OK, as the FMI calls of the loop return a status."""
+        if self.has_previous:
+            np.subtract(self.values, self.previous, out=self.rate)
+            np.divide(self.rate, self.step_size.value, out=self.rate)
+        else:
+            self.rate.fill(0.0)
+            self.has_previous = True
+        np.copyto(self.previous, self.values)
+        return 0
 
 
 class _Recorder:

@@ -4,7 +4,8 @@ loopStep, so with loopStep = H it does the arithmetic of orchestration.simulate 
 
 - fmpy validates it, and its sources/ alone compile into a working binary again.
 - problem1-euler, problem2-quaternion and paper-tracking (50 s): the loop FMU run by
-  fmpy.simulate_fmu at step H with loopStep = H matches the two-FMU run at H to 1e-12 rad.
+  fmpy.simulate_fmu at step H with loopStep = H matches the two-FMU run at H to 1e-12 rad,
+  under each coupling (hold, derivatives, extrapolate) in both.
 - A communication step of 10 H with loopStep = H gives the same attitude at the common
   times; loopStep = 10 H does not (the check can tell the two apart).
 - gimbal-lock-euler: the controller's discard comes out of the loop's fmi2DoStep as
@@ -53,14 +54,18 @@ def loop_parameters(model, scenario):
     return values
 
 
-def two_fmu_run(name, stop_time):
-    return simulate(name, stop_time=stop_time, record_interval=1).values
+COUPLINGS = ("hold", "derivatives", "extrapolate")  # the loop's coupling, 1..3
 
 
-def loop_run(model, name, stop_time, step, loop_step):
+def two_fmu_run(name, stop_time, coupling="hold"):
+    return simulate(name, stop_time=stop_time, record_interval=1, coupling=coupling).values
+
+
+def loop_run(model, name, stop_time, step, loop_step, coupling="hold"):
     """fmpy.simulate_fmu of the loop FMU at communication step `step`."""
     scenario = load_scenario(name)
-    start_values = loop_parameters(model, scenario) | {"loopStep": loop_step}
+    start_values = loop_parameters(model, scenario) | {"loopStep": loop_step,
+                                                        "coupling": COUPLINGS.index(coupling) + 1}
     return fmpy.simulate_fmu(str(fmu_path(LOOP)), start_time=scenario.start_time,
                              stop_time=scenario.stop_time if stop_time is None else stop_time,
                              output_interval=step, start_values=start_values,
@@ -105,11 +110,12 @@ def test_the_sources_compile_into_the_fmu_again(tmp_path):
     assert library.fmi2GetVersion() == b"2.0"
 
 
+@pytest.mark.parametrize("coupling", COUPLINGS)
 @pytest.mark.parametrize("name", SCENARIOS)
-def test_the_loop_fmu_matches_the_two_fmu_cosimulation(loop_model, name):
+def test_the_loop_fmu_matches_the_two_fmu_cosimulation(loop_model, name, coupling):
     step = load_scenario(name).step_size
-    reference = two_fmu_run(name, SCENARIOS[name])
-    loop = loop_run(loop_model, name, SCENARIOS[name], step, loop_step=step)
+    reference = two_fmu_run(name, SCENARIOS[name], coupling)
+    loop = loop_run(loop_model, name, SCENARIOS[name], step, loop_step=step, coupling=coupling)
     assert largest_difference(loop, reference) < ATTITUDE_TOLERANCE
     torque = np.column_stack([reference[f"M_c[{i}]"] for i in range(1, 4)])
     loop_torque = np.column_stack([loop[f"controller.M_c[{i}]"] for i in range(1, 4)])
