@@ -8,9 +8,10 @@ from pathlib import Path
 from fmpy.util import write_csv
 from tqdm import tqdm
 
-from .batch_cli import add_batch_commands
+from .batch_cli import add_batch_commands, add_interface_options, interface_arguments
 from .compare import compare_files
 from .master import COUPLINGS, Master, SetupError, SimulationStopped, parse_assignment
+from .model_exchange import ModelExchangeMaster
 from .metrics import SETTLING_FRACTION, summarize
 from .plots import plot_result
 from .scenario import ORDERINGS, load_scenario, scenario_names
@@ -71,6 +72,7 @@ def _parser():
                           "the last two points (extrapolate)")
     run.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                      help="folder for the CSV and the figures (default: results)")
+    add_interface_options(run)
     run.set_defaults(command=_run)
 
     compare = commands.add_parser(
@@ -104,7 +106,8 @@ def _list(arguments):
 def _run(arguments):
     overrides = dict(parse_assignment(text) for text in arguments.set)
     scenario = load_scenario(arguments.scenario)
-    with Master(scenario) as master:
+    master_class = ModelExchangeMaster if arguments.interface == "model-exchange" else Master
+    with master_class(scenario) as master:
         bar = tqdm(unit="step", disable=not sys.stderr.isatty(), leave=False, desc=scenario.name)
 
         def progress(done, total):
@@ -117,7 +120,7 @@ def _run(arguments):
             result = master.run(step_size=arguments.step, stop_time=arguments.stop,
                                 parameters=overrides, ordering=arguments.ordering,
                                 record_interval=arguments.record_interval, progress=progress,
-                                coupling=arguments.coupling)
+                                **interface_arguments(arguments))
         except SimulationStopped as stopped:
             result, stop = stopped.result, stopped
         finally:
@@ -131,8 +134,9 @@ def _run(arguments):
     arguments.out.mkdir(parents=True, exist_ok=True)
     csv = arguments.out / f"{scenario.name}.csv"
     write_csv(csv, result.values)
+    coupling = f", coupling {result.coupling}" if result.interface == "co-simulation" else ""
     print(f"{scenario.name}: {len(result.values)} rows, H = {result.step_size:g} s, "
-          f"{result.ordering}, coupling {result.coupling}, in {elapsed:.2f} s of wall time")
+          f"{result.ordering}{coupling}, in {elapsed:.2f} s of wall time")
     if stop is not None:
         print(f"stopped early: {stop.reason}")
     if len(result.values) == 0:
