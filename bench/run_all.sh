@@ -34,6 +34,7 @@ log="bench/results/run-$(date +%Y%m%d-%H%M%S).txt"
     "$PROJECT_PYTHON" bench/bench_batch.py
     echo
     "$PROJECT_PYTHON" bench/bench_scipy.py
+    "$PROJECT_PYTHON" bench/bench_coupling.py
     echo
     "$PROJECT_PYTHON" bench/bench_model_exchange.py
     echo
