@@ -121,6 +121,7 @@ class RunOptions:
     solver: str | None = None
     rtol: float | None = None
     coupling: str | None = None     # co-simulation: one of master.COUPLINGS; None: hold
+    tolerance: float | None = None  # co-simulation: the FMUs' relative tolerance; None: none
 
     def as_dict(self):
         """The keyword arguments of the master's run()."""
@@ -129,7 +130,7 @@ class RunOptions:
         if self.interface == "model-exchange":
             options.update({"solver": self.solver or "cvode", "rtol": self.rtol or DEFAULT_RTOL})
         else:
-            options["coupling"] = self.coupling
+            options.update({"coupling": self.coupling, "tolerance": self.tolerance})
         return options
 
     def master(self, scenario):

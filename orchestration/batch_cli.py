@@ -98,9 +98,10 @@ def add_interface_options(parser):
 
 
 def interface_arguments(arguments):
-    """The run() keywords of --interface, --solver, --rtol, or of --coupling for co-simulation."""
+    """The run() keywords of --interface, --solver, --rtol, or of --coupling and --tolerance
+    for co-simulation."""
     if arguments.interface == "co-simulation":
-        return {"coupling": arguments.coupling or "hold"}
+        return {"coupling": arguments.coupling or "hold", "tolerance": arguments.tolerance}
     return {"solver": arguments.solver, "rtol": arguments.rtol}
 
 
@@ -118,6 +119,10 @@ def _common_options(parser):
                         help="how the torque is applied over a step: held (hold, the default), "
                              "interpolated with the controller's derivative (derivatives) or "
                              "extrapolated from the last two points (extrapolate)")
+    parser.add_argument("--tolerance", type=float, metavar="RTOL",
+                        help="relative tolerance for the FMUs' fmi2SetupExperiment: the plant then integrates "
+                             "each step with error-controlled Dormand-Prince 5(4) steps to it (default: "
+                             "none, fixed RK4 steps of internalStep)")
     parser.add_argument("--record-interval", type=int, metavar="N",
                         help="record every N-th communication point, which the metrics are "
                              "computed from (default: the scenario's)")

@@ -70,6 +70,10 @@ def _parser():
                           "value at t_k (hold, the default), interpolated with the controller's "
                           "derivative dM_c/dt (derivatives, an O(H^2) error) or with the slope of "
                           "the last two points (extrapolate)")
+    run.add_argument("--tolerance", type=float, metavar="RTOL",
+                     help="relative tolerance for the FMUs' fmi2SetupExperiment: the plant then integrates "
+                          "each step with error-controlled Dormand-Prince 5(4) steps to it (default: "
+                          "none, fixed RK4 steps of internalStep)")
     run.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                      help="folder for the CSV and the figures (default: results)")
     add_interface_options(run)

@@ -224,7 +224,7 @@ class Master:
         self.models = {}
 
     def run(self, step_size=None, stop_time=None, parameters=None, ordering=None,
-            record_interval=None, progress=None, coupling=None):
+            record_interval=None, progress=None, coupling=None, tolerance=None):
         """Simulate from the scenario's start time to `stop_time`.
 
         step_size: communication step H (s); stop_time (s); ordering: "gauss-seidel" or
@@ -233,7 +233,9 @@ class Master:
         units, {"controller.tau": 0.2, "plant.referenceFrame": "inertial", ...}.
         progress: called as progress(steps done, steps in all) about PROGRESS_UPDATES
         times during the run. coupling: one of COUPLINGS (see the module's docstring),
-        default hold.
+        default hold. tolerance: the relative tolerance passed to every FMU's
+        fmi2SetupExperiment (the plant then integrates each step to it with error-controlled
+        Dormand–Prince steps); None: none (the plant's fixed RK4 steps).
 
         Returns a Result. Raises, before the run, ParameterError for a bad parameter name or
         value and SetupError when an FMU fails to initialize (e.g. refuses a combination of
@@ -244,12 +246,14 @@ class Master:
         coupling = "hold" if coupling is None else coupling
         if coupling not in COUPLINGS:
             raise ValueError(f"coupling {coupling!r} is not one of {', '.join(COUPLINGS)}.")
+        if tolerance is not None and not 0.0 < tolerance < 1.0:
+            raise ValueError(f"tolerance {tolerance!r} must lie in (0, 1).")
         values = self.parameter_values(parameters or {})
 
         self.last_messages = []
         _route_messages_here()
         try:
-            loop = self._initialized_loop(stop_time, values, ordering, coupling)
+            loop = self._initialized_loop(stop_time, values, ordering, coupling, tolerance)
             recorded, failure = loop.run(self.scenario.start_time, step_size, n_steps,
                                          record_interval, progress)
         finally:
@@ -326,11 +330,11 @@ class Master:
                 values[c.name][name] = convert(model, c.name, name, parameter.value)
         return values
 
-    def _initialized_loop(self, stop_time, values, ordering, coupling):
+    def _initialized_loop(self, stop_time, values, ordering, coupling="hold", tolerance=None):
         """Make every instance ready for a run (see _Instance.start_run), set up the
         experiment up to stop_time (s) with the parameter values {component: [(variable,
-        value)]}, initialize it with the Gauss–Seidel exchange; returns the loop of
-        `ordering` and `coupling`, ready to run."""
+        value)]} and the relative tolerance (None: none), initialize it with the
+        Gauss–Seidel exchange; returns the loop of `ordering` and `coupling`, ready to run."""
         instances = []
         for component in self.scenario.components:
             instance = self._instances.get(component.name)
@@ -340,7 +344,7 @@ class Master:
             instance.start_run(self.last_messages)
             instances.append(instance)
         for instance in instances:
-            instance.setup(self.scenario.start_time, stop_time, values[instance.name])
+            instance.setup(self.scenario.start_time, stop_time, values[instance.name], tolerance)
         loop = self._loops.get((ordering, coupling))
         if loop is None:
             loop = self._loops[ordering, coupling] = _Loop(instances, self.links, ordering, coupling)
@@ -608,12 +612,12 @@ class _Instance:
         self.worst_status = max(self.worst_status, status)
         return self.name, function, status, time
 
-    def setup(self, start_time, stop_time, parameters):
+    def setup(self, start_time, stop_time, parameters, tolerance=None):
         """Set up the experiment from start_time to stop_time (s) and apply the parameters
         [(variable, value)], one set call per type. Should the FMU refuse one (the values
         were checked against its model description already), the instance is reset and the
         values set one at a time, which names the refused one in a ParameterError."""
-        self.call("setupExperiment", None, start_time, stop_time)
+        self.call("setupExperiment", tolerance, start_time, stop_time)
         setters = {"Real": "setReal", "Integer": "setInteger", "Enumeration": "setInteger",
                    "Boolean": "setBoolean"}
         groups = {}
@@ -625,7 +629,7 @@ class _Instance:
                 self.call(setter, [v.valueReference for v, _ in pairs], [x for _, x in pairs])
         except SetupError:
             self._reset()
-            self.call("setupExperiment", None, start_time, stop_time)
+            self.call("setupExperiment", tolerance, start_time, stop_time)
             for setter, pairs in groups.items():
                 for variable, value in pairs:
                     try:

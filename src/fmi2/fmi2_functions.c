@@ -117,9 +117,11 @@ void fmi2FreeInstance(fmi2Component c)
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
                                fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
-    (void)toleranceDefined;
-    (void)tolerance;
     REQUIRE_STATE(FMI2_SETUP_EXPERIMENT);
+    if (toleranceDefined && !(isfinite(tolerance) && tolerance > 0.0 && tolerance < 1.0)) {
+        instance_log(INSTANCE, FMU_ERROR, "fmi2SetupExperiment: tolerance = %g must lie in (0, 1)", tolerance);
+        return fmi2_status(instance_status(INSTANCE, FMU_ERROR));
+    }
     if (!isfinite(startTime) || (stopTimeDefined && !(isfinite(stopTime) && stopTime >= startTime))) {
         instance_log(INSTANCE, FMU_ERROR,
                      "fmi2SetupExperiment: startTime = %g, stopTime = %g: need finite times with stopTime >= startTime",
@@ -127,6 +129,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
         return fmi2_status(instance_status(INSTANCE, FMU_ERROR));
     }
     INSTANCE->time = startTime;
+    INSTANCE->relative_tolerance = toleranceDefined ? tolerance : 0.0;
     INSTANCE->stop_time_defined = stopTimeDefined != fmi2False;
     INSTANCE->stop_time = stopTime;
     return fmi2OK;

@@ -83,6 +83,9 @@ typedef struct fmu_instance fmu_instance;
 void fmu_log(const fmu_instance *instance, fmu_status status, const char *format, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* The importer's relative tolerance for the model's integration, 0 when it gave none. */
+double fmu_relative_tolerance(const fmu_instance *instance);
+
 /* What the model did at an event. */
 typedef struct {
     int states_changed;     /* the continuous states were re-initialised */
@@ -170,6 +173,10 @@ extern const fmu_model FMU_MODEL;
       .offset = offsetof(FMU_DATA, FIELD), .start = START, .unit = UNIT, \
       .display_unit = DISPLAY, .depends_on = DEPENDS, .has_rate = 1, .rate_offset = offsetof(FMU_DATA, RATE_FIELD), \
       .description = DESC }
+/* An Integer the model computes, seen only by the importer's get calls. */
+#define FMU_INTEGER_LOCAL(NAME, FIELD, DESC) \
+    { .name = NAME, .type = FMU_INTEGER, .causality = FMU_LOCAL, \
+      .offset = offsetof(FMU_DATA, FIELD), .description = DESC }
 #define FMU_BOOLEAN_PARAMETER(NAME, FIELD, START, DESC) \
     { .name = NAME, .type = FMU_BOOLEAN, .causality = FMU_PARAMETER, \
       .offset = offsetof(FMU_DATA, FIELD), .start = START, .description = DESC }

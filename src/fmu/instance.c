@@ -82,6 +82,7 @@ void instance_set_start_values(fmu_instance *instance)
         }
     }
     instance->time = 0.0;
+    instance->relative_tolerance = 0.0;
     instance->stop_time_defined = false;
     instance_touch(instance);
 }
@@ -223,6 +224,11 @@ void instance_log(const fmu_instance *instance, fmu_status status, const char *f
     va_start(args, format);
     instance_log_va(instance, status, format, args);
     va_end(args);
+}
+
+double fmu_relative_tolerance(const fmu_instance *instance)
+{
+    return instance->relative_tolerance;
 }
 
 void fmu_log(const fmu_instance *instance, fmu_status status, const char *format, ...)

@@ -60,6 +60,7 @@ struct fmu_instance {
     unsigned debug_categories;  /* categories enabled by SetDebugLogging */
     instance_state state;
     double time;                /* s */
+    double relative_tolerance;  /* the importer's, 0: none */
     bool stop_time_defined;
     double stop_time;           /* s */
     bool outputs_stale;         /* inputs, states or time changed since outputs were computed */

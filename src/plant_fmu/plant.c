@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "attitude.h"
+#include "dopri5.h"
 #include "dynamics.h"
 #include "linalg.h"
 #include "plant.h"
@@ -17,6 +18,11 @@
 /* Rate (1/s) at which the derivative of model exchange pulls the quaternion
  * back to unit norm (docs/MODEL.md, "Model exchange"). */
 #define QUATERNION_NORM_RATE 1.0
+
+/* The error scales of the adaptive steps: an attitude error below 1e-3 (rad for
+ * the angles) and a rate error below 1e-5 rad/s count as absolute. */
+#define ADAPTIVE_ATTITUDE_SCALE 1e-3
+#define ADAPTIVE_RATE_SCALE 1e-5
 
 /* What the right-hand side reads: the plant, and the start of the step, from
  * which the torque M_c + dM_c/dt (t - t_k) is interpolated (held when the rate is 0). */
@@ -127,7 +133,7 @@ fmu_status plant_outputs(void *data, double time, const fmu_instance *instance)
 
 /* After each RK4 step: the quaternion back to unit norm; MRP with
  * sigma^T sigma > 1 switched to the shadow set -sigma / sigma^T sigma. */
-static void plant_project(plant_data *d, double x[])
+static void plant_project(const plant_data *d, double x[])
 {
     if (d->parameterization == ATTITUDE_QUATERNION) {
         const double norm = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
@@ -186,27 +192,74 @@ static fmu_status plant_singular(const plant_data *d, const double x[], double t
     return FMU_OK;
 }
 
+/* After each internal step at time t: a finite state, projected, not singular. */
+static fmu_status after_internal_step(const plant_data *d, double x[], int size, double t,
+                                      const fmu_instance *instance)
+{
+    if (!state_finite(x, size, t, instance)) return FMU_ERROR;
+    plant_project(d, x);
+    return plant_singular(d, x, t, FMU_DISCARD, instance);
+}
+
+/* Without a tolerance: n = ceil(step / internalStep) equal RK4 steps. */
+static fmu_status fixed_steps(plant_data *d, double x[], int size, double time, double step,
+                              const plant_rhs_context *context, const fmu_instance *instance)
+{
+    int n_steps;
+    if (!substep_count(instance, "internalStep", step, d->internal_step, &n_steps)) return FMU_ERROR;
+    const double h = step / n_steps;
+    for (int i = 0; i < n_steps; i++) {
+        const double t = time + i * h;
+        rk4_step(plant_rhs, context, size, t, h, x);
+        const fmu_status status = after_internal_step(d, x, size, t + h, instance);
+        if (status != FMU_OK) return status;
+    }
+    d->internal_steps = n_steps;
+    return FMU_OK;
+}
+
+/* With the importer's relative tolerance: Dormand-Prince 5(4) steps, each
+ * within it, the first one tried the last one proposed (at first internalStep). */
+static fmu_status adaptive_steps(plant_data *d, double x[], int size, double time, double step,
+                                 double tolerance, const plant_rhs_context *context, const fmu_instance *instance)
+{
+    /* below these the error of the attitude (1, rad) and of omega (rad/s) counts as absolute */
+    double scale[RK4_MAX_STATES];
+    for (int i = 0; i < size; i++) scale[i] = i < size - 3 ? ADAPTIVE_ATTITUDE_SCALE : ADAPTIVE_RATE_SCALE;
+    dopri5_control control = {tolerance, scale, d->adaptive_step > 0.0 ? d->adaptive_step : d->internal_step};
+    double t = time;
+    const double end = time + step;
+    int steps = 0, rejected = 0;
+    while (t < end) {
+        if (steps + rejected >= MAX_SUBSTEPS_PER_CALL ||
+            !dopri5_advance(plant_rhs, context, size, &t, end, x, &control, &rejected)) {
+            fmu_log(instance, FMU_ERROR, "the relative tolerance %g cannot be met from t = %.17g s (%d steps, %d "
+                    "rejected)", tolerance, t, steps, rejected);
+            return FMU_ERROR;
+        }
+        steps++;
+        const fmu_status status = after_internal_step(d, x, size, t, instance);
+        if (status != FMU_OK) return status;
+    }
+    d->adaptive_step = control.step;
+    d->internal_steps = steps;
+    return FMU_OK;
+}
+
 fmu_status plant_step(void *data, double time, double step, const fmu_instance *instance)
 {
     plant_data *d = data;
     const attitude_parameterization *set = integrated_set(d, instance);
     if (!set) return FMU_ERROR;
-    int n_steps;
-    if (!substep_count(instance, "internalStep", step, d->internal_step, &n_steps)) return FMU_ERROR;
-    const double h = step / n_steps;
     const int size = set->size + 3;
     double x[RK4_MAX_STATES];
     memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
     memcpy(&x[set->size], d->omega, sizeof d->omega);
     const plant_rhs_context context = {d, time};
-    for (int i = 0; i < n_steps; i++) {
-        const double t = time + i * h;
-        rk4_step(plant_rhs, &context, size, t, h, x);
-        if (!state_finite(x, size, t + h, instance)) return FMU_ERROR;
-        plant_project(d, x);
-        const fmu_status singular = plant_singular(d, x, t + h, FMU_DISCARD, instance);
-        if (singular != FMU_OK) return singular;
-    }
+    const double tolerance = fmu_relative_tolerance(instance);
+    const fmu_status status = tolerance > 0.0 ? adaptive_steps(d, x, size, time, step, tolerance, &context, instance)
+                                              : fixed_steps(d, x, size, time, step, &context, instance);
+    if (status != FMU_OK) return status;
     memcpy(d->attitude, x, (size_t)set->size * sizeof(double));
     memcpy(d->omega, &x[set->size], sizeof d->omega);
     return FMU_OK;

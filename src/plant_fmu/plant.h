@@ -22,6 +22,9 @@ typedef struct {
     double sigma_start[3];
     double omega_start[3];       /* rad/s */
     double internal_step;        /* s */
+    /* the integrator: the next Dormand-Prince step to try (0: none yet), steps of the last call */
+    double adaptive_step;        /* s */
+    int internal_steps;
     double gamma_max;            /* rad */
     double q_norm_max;
     /* state: the set of parameterization (a 3-parameter set leaves attitude[3] = 0) and omega */

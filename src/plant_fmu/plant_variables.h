@@ -54,7 +54,11 @@ enum { PLANT_TORQUE_INPUT = GROUP_TORQUE };
     FMU_VECTOR3(FMU_REAL_PARAMETER, PREFIX "omega_start", MEMBER omega_start, 0.0, 0.0, 0.0, "rad/s", "deg/s", \
                 "initial absolute angular rate, body axes"), \
     FMU_REAL_PARAMETER(PREFIX "internalStep", MEMBER internal_step, 0.01, "s", NULL, \
-                       "largest RK4 step; each communication step is cut into equal steps no longer (0, 1 s]"), \
+                       "largest RK4 step; each communication step is cut into equal steps no longer (0, 1 s]; " \
+                       "with a tolerance, the first adaptive step"), \
+    FMU_INTEGER_LOCAL(PREFIX "internalSteps", MEMBER internal_steps, \
+                      "internal steps of the last communication step: RK4 at internalStep, or Dormand-Prince " \
+                      "5(4) at the importer's relative tolerance when it gives one"), \
     FMU_REAL_PARAMETER(PREFIX "gammaMax", MEMBER gamma_max, GAMMA_MAX_DEFAULT, "rad", "deg", \
                        "largest |gamma| the angle kinematics accept; beyond it a step is discarded"), \
     FMU_REAL_PARAMETER(PREFIX "qNormMax", MEMBER q_norm_max, 100.0, "1", NULL, \
