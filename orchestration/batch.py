@@ -71,7 +71,8 @@ from pathlib import Path
 import numpy as np
 from fmpy.fmi2 import fmi2Discard
 
-from .master import (COUPLINGS, INTERFACES, Master, ParameterError, SetupError, SimulationStopped, convert,
+from .loop_engine import LoopMaster
+from .master import (COUPLINGS, ENGINES, INTERFACES, Master, ParameterError, SetupError, SimulationStopped, convert,
                      settable_variable, split_name)
 from .model_exchange import DEFAULT_RTOL, ModelExchangeMaster
 from .metrics import summarize
@@ -122,6 +123,7 @@ class RunOptions:
     rtol: float | None = None
     coupling: str | None = None     # co-simulation: one of master.COUPLINGS; None: hold
     tolerance: float | None = None  # co-simulation: the FMUs' relative tolerance; None: none
+    engine: str = "master"          # co-simulation: one of master.ENGINES
 
     def as_dict(self):
         """The keyword arguments of the master's run()."""
@@ -134,10 +136,14 @@ class RunOptions:
         return options
 
     def master(self, scenario):
-        """A master of `scenario` for the interface."""
+        """A master of `scenario` for the interface and the engine."""
         if self.interface not in INTERFACES:
             raise ValueError(f"interface {self.interface!r} is not one of {', '.join(INTERFACES)}.")
-        return ModelExchangeMaster(scenario) if self.interface == "model-exchange" else Master(scenario)
+        if self.engine not in ENGINES:
+            raise ValueError(f"engine {self.engine!r} is not one of {', '.join(ENGINES)}.")
+        if self.interface == "model-exchange":
+            return ModelExchangeMaster(scenario)
+        return LoopMaster(scenario) if self.engine == "loop" else Master(scenario)
 
 
 @dataclass

@@ -23,7 +23,7 @@ from pathlib import Path
 
 from .batch import (STATUSES, MonteCarloRanges, RunOptions, default_workers, montecarlo_specs,
                     parse_range, parse_vary, run_batch, sweep_specs, write_csv, write_parquet)
-from .master import COUPLINGS, INTERFACES, parse_assignment
+from .master import COUPLINGS, ENGINES, INTERFACES, parse_assignment
 from .model_exchange import DEFAULT_RTOL, SOLVERS
 from .scenario import ORDERINGS, load_scenario
 
@@ -102,6 +102,11 @@ def interface_arguments(arguments):
     for co-simulation."""
     if arguments.interface == "co-simulation":
         return {"coupling": arguments.coupling or "hold", "tolerance": arguments.tolerance}
+
+
+def engine_arguments(arguments):
+    """The engine of --engine for co-simulation (none for model exchange)."""
+    return {"engine": arguments.engine} if arguments.interface == "co-simulation" else {}
     return {"solver": arguments.solver, "rtol": arguments.rtol}
 
 
@@ -119,6 +124,10 @@ def _common_options(parser):
                         help="how the torque is applied over a step: held (hold, the default), "
                              "interpolated with the controller's derivative (derivatives) or "
                              "extrapolated from the last two points (extrapolate)")
+    parser.add_argument("--engine", choices=ENGINES, default="master",
+                        help="who runs the plant-controller pair: the two FMUs under the fmpy master "
+                             "(master, the default) or the AttitudeLoop FMU, which makes the same "
+                             "exchange in C (loop; Gauss-Seidel only, the same results)")
     parser.add_argument("--tolerance", type=float, metavar="RTOL",
                         help="relative tolerance for the FMUs' fmi2SetupExperiment: the plant then integrates "
                              "each step with error-controlled Dormand-Prince 5(4) steps to it (default: "
@@ -171,7 +180,8 @@ def _run(arguments, command, specs, described, scenario=None):
     scenario = scenario or load_scenario(arguments.scenario)
     options = RunOptions(step_size=arguments.step, stop_time=arguments.stop,
                          ordering=arguments.ordering, record_interval=arguments.record_interval,
-                         interface=arguments.interface, **interface_arguments(arguments))
+                         interface=arguments.interface, **interface_arguments(arguments),
+                         **engine_arguments(arguments))
     out = arguments.out or Path("results") / f"{scenario.name}-{command}"
     reporter = Progress(arguments.progress, f"{scenario.name} {command}", len(specs))
     try:
@@ -191,7 +201,7 @@ def _run(arguments, command, specs, described, scenario=None):
         "command": command, "scenario": scenario.name, **described,
         "set": arguments.set, "step": arguments.step, "stop": arguments.stop,
         "ordering": arguments.ordering, "record_interval": arguments.record_interval,
-        "interface": arguments.interface, **interface_arguments(arguments),
+        "interface": arguments.interface, **interface_arguments(arguments), **engine_arguments(arguments),
         "runs_planned": batch.runs, "runs_done": len(batch.rows), "counts": counts,
         "interrupted": batch.interrupted, "wall_time_s": round(batch.wall_time, 3),
         "workers": batch.workers, "scheduler": arguments.scheduler,
@@ -204,6 +214,8 @@ def _run(arguments, command, specs, described, scenario=None):
 
     where = (f"on {batch.workers} worker{'s' if batch.workers != 1 else ''}"
              if batch.workers else "serially")
+    if arguments.interface == "co-simulation":
+        where += f", engine {arguments.engine}"
     rate = len(batch.rows) / batch.wall_time if batch.wall_time > 0 else math.inf
     print(f"{scenario.name} {command}: {len(batch.rows)} of {batch.runs} runs "
           f"({', '.join(f'{counts[s]} {s}' for s in STATUSES)}) in {batch.wall_time:.2f} s "

@@ -10,7 +10,8 @@ from tqdm import tqdm
 
 from .batch_cli import add_batch_commands, add_interface_options, interface_arguments
 from .compare import compare_files
-from .master import COUPLINGS, Master, SetupError, SimulationStopped, parse_assignment
+from .loop_engine import LoopMaster
+from .master import COUPLINGS, ENGINES, Master, SetupError, SimulationStopped, parse_assignment
 from .model_exchange import ModelExchangeMaster
 from .metrics import SETTLING_FRACTION, summarize
 from .plots import plot_result
@@ -70,6 +71,10 @@ def _parser():
                           "value at t_k (hold, the default), interpolated with the controller's "
                           "derivative dM_c/dt (derivatives, an O(H^2) error) or with the slope of "
                           "the last two points (extrapolate)")
+    run.add_argument("--engine", choices=ENGINES, default="master",
+                     help="who runs the plant-controller pair: the two FMUs under the fmpy master "
+                          "(master, the default) or the AttitudeLoop FMU, which makes the same "
+                          "exchange in C (loop; Gauss-Seidel only, the same results)")
     run.add_argument("--tolerance", type=float, metavar="RTOL",
                      help="relative tolerance for the FMUs' fmi2SetupExperiment: the plant then integrates "
                           "each step with error-controlled Dormand-Prince 5(4) steps to it (default: "
@@ -110,7 +115,8 @@ def _list(arguments):
 def _run(arguments):
     overrides = dict(parse_assignment(text) for text in arguments.set)
     scenario = load_scenario(arguments.scenario)
-    master_class = ModelExchangeMaster if arguments.interface == "model-exchange" else Master
+    master_class = (ModelExchangeMaster if arguments.interface == "model-exchange" else
+                    LoopMaster if arguments.engine == "loop" else Master)
     with master_class(scenario) as master:
         bar = tqdm(unit="step", disable=not sys.stderr.isatty(), leave=False, desc=scenario.name)
 
@@ -138,7 +144,8 @@ def _run(arguments):
     arguments.out.mkdir(parents=True, exist_ok=True)
     csv = arguments.out / f"{scenario.name}.csv"
     write_csv(csv, result.values)
-    coupling = f", coupling {result.coupling}" if result.interface == "co-simulation" else ""
+    coupling = (f", coupling {result.coupling}, engine {result.engine}" if result.interface == "co-simulation"
+                else "")
     print(f"{scenario.name}: {len(result.values)} rows, H = {result.step_size:g} s, "
           f"{result.ordering}{coupling}, in {elapsed:.2f} s of wall time")
     if stop is not None:

@@ -78,6 +78,7 @@ PROGRESS_UPDATES = 100   # calls of the progress callback per run
 INTERFACES = ("co-simulation", "model-exchange")
 
 COUPLINGS = ("hold", "derivatives", "extrapolate")
+ENGINES = ("master", "loop")    # the two-FMU master, or the pair in AttitudeLoop (loop_engine)
 
 LOG = logging.getLogger(__name__)
 
@@ -151,6 +152,7 @@ class Result:
     interface: str = "co-simulation"   # or "model-exchange"
     coupling: str = "hold"
     notes: list = field(default_factory=list)   # the connections held under another coupling
+    engine: str = "master"              # or "loop" (orchestration.loop_engine)
 
 
 class Model:
@@ -168,15 +170,21 @@ class Model:
         shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
-def simulate(scenario, interface="co-simulation", **options):
+def simulate(scenario, interface="co-simulation", engine="master", **options):
     """Run `scenario` (a Scenario, a shipped scenario's name or an SSP folder) once; the
     options are those of Master.run, or with interface="model-exchange" those of
-    model_exchange.ModelExchangeMaster.run."""
+    model_exchange.ModelExchangeMaster.run. engine="loop": the plant–controller pair in the
+    AttitudeLoop FMU (orchestration.loop_engine)."""
     if interface not in INTERFACES:
         raise ValueError(f"interface {interface!r} is not one of {', '.join(INTERFACES)}.")
+    if engine not in ENGINES:
+        raise ValueError(f"engine {engine!r} is not one of {', '.join(ENGINES)}.")
     if interface == "model-exchange":
         from .model_exchange import ModelExchangeMaster  # noqa: PLC0415 (it imports this module)
         master_class = ModelExchangeMaster
+    elif engine == "loop":
+        from .loop_engine import LoopMaster  # noqa: PLC0415 (it imports this module)
+        master_class = LoopMaster
     else:
         master_class = Master
     with master_class(scenario) as master:
@@ -192,6 +200,8 @@ class Master:
     """
 
     fmu_class = FMU2Slave   # how the FMUs are instantiated: for co-simulation
+
+    engine = "master"
 
     def __init__(self, scenario):
         self.scenario = load_scenario(scenario) if isinstance(scenario, (str, Path)) else scenario
@@ -298,7 +308,8 @@ class Master:
             messages=self.last_messages,
             interface=interface,
             coupling=coupling,
-            notes=list(notes))
+            notes=list(notes),
+            engine=self.engine)
         if failure is not None:
             raise SimulationStopped(*failure, result)
         return result

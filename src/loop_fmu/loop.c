@@ -61,10 +61,11 @@ static fmu_status loop_outputs(void *data, double time, const fmu_instance *inst
     return worse(measured, law);
 }
 
-/* The slope of the torque over the sub-step from `time`, after the exchange
- * there: 0 (hold), the controller's dM_c/dt along the motion (derivatives),
- * or the difference of the last two exchanges (extrapolate; 0 at the first). */
-static fmu_status set_torque_rate(loop_data *d, double time, const fmu_instance *instance)
+/* The slope of the torque over the sub-step [time, time + step], after the
+ * exchange at `time`: 0 (hold), the controller's dM_c/dt along the motion
+ * (derivatives), or the difference of the last two exchanges over the sub-step
+ * between them (extrapolate; 0 at the first). */
+static fmu_status set_torque_rate(loop_data *d, double time, double step, const fmu_instance *instance)
 {
     plant_data *plant = &d->plant;
     memset(plant->m_c_rate, 0, sizeof plant->m_c_rate);
@@ -76,13 +77,11 @@ static fmu_status set_torque_rate(loop_data *d, double time, const fmu_instance 
         return status;
     }
     if (d->coupling == LOOP_EXTRAPOLATE) {
-        if (d->has_previous && time > d->previous_time) {
-            for (int i = 0; i < 3; i++) {
-                plant->m_c_rate[i] = (plant->m_c[i] - d->previous_m_c[i]) / (time - d->previous_time);
-            }
+        if (d->has_previous) {
+            for (int i = 0; i < 3; i++) plant->m_c_rate[i] = (plant->m_c[i] - d->previous_m_c[i]) / d->previous_step;
         }
         memcpy(d->previous_m_c, plant->m_c, sizeof d->previous_m_c);
-        d->previous_time = time;
+        d->previous_step = step;
         d->has_previous = 1;
     }
     return FMU_OK;
@@ -102,7 +101,7 @@ static fmu_status loop_step(void *data, double time, double step, const fmu_inst
         const double t = time + i * h;
         status = worse(status, loop_outputs(d, t, instance));
         if (status > FMU_WARNING) return status;
-        status = worse(status, set_torque_rate(d, t, instance));
+        status = worse(status, set_torque_rate(d, t, h, instance));
         if (status > FMU_WARNING) return status;
         status = worse(status, from_part("plant", plant_step(&d->plant, t, h, instance), instance));
         if (status > FMU_WARNING) return status;

@@ -19,7 +19,7 @@ typedef struct {
     int coupling;                /* loop_coupling */
     /* the exchange before, for the slope of LOOP_EXTRAPOLATE */
     int has_previous;            /* Boolean */
-    double previous_time;        /* s */
+    double previous_step;        /* s: the sub-step from that exchange to the next */
     double previous_m_c[3];      /* N.m */
 } loop_data;
 

@@ -1,0 +1,103 @@
+"""The fast path for a scenario made of the plant–controller pair: the same run in the
+AttitudeLoop FMU, which makes the master's Gauss–Seidel exchange in C.
+
+LoopMaster(scenario) takes the scenario of a SpacecraftPlant and an AttitudeController
+connected as AttitudeLoop connects them inside (every controller input from the plant's
+output of the same name, the plant's M_c from the controller's), and runs it as one
+AttitudeLoop instance under the project's master: the scenario's parameters and the
+overrides go to the loop's prefixed variables ("plant.J[1,1]", "controller.tau"), with
+loopStep = H and the coupling, so that the loop computes what the two-FMU master computes
+at H. Its Result has the two-FMU master's columns, names and parameters ("M_c[1]",
+"controller.tau"), with engine = "loop"; a run stopped by the loop's plant or controller
+raises SimulationStopped naming the instance "loop". Gauss–Seidel ordering only.
+"""
+
+import numpy as np
+
+from .fmus import fmu_path
+from .master import COUPLINGS, Master, Result, SimulationStopped, column_names
+from .scenario import Component, Scenario
+
+LOOP = "AttitudeLoop"
+PREFIXES = {"SpacecraftPlant": "plant.", "AttitudeController": "controller."}
+
+
+class LoopMaster(Master):
+    """A Master of the plant–controller scenario (its two FMUs read, for the names, types
+    and columns, never instantiated) that runs the AttitudeLoop FMU instead."""
+
+    engine = "loop"
+
+    def __init__(self, scenario):
+        super().__init__(scenario)
+        try:
+            self.prefixes = self._prefixes()
+            self._loop = Master(Scenario(
+                name=self.scenario.name, description=self.scenario.description, folder=self.scenario.folder,
+                components=[Component(name="loop", source=str(fmu_path(LOOP)), connectors={}, parameters={})],
+                connections=[], start_time=self.scenario.start_time, stop_time=self.scenario.stop_time,
+                step_size=self.scenario.step_size, ordering="gauss-seidel",
+                record_interval=self.scenario.record_interval))
+        except BaseException:
+            self.close()
+            raise
+        outputs = {name: [v for v in model.description.modelVariables
+                          if v.causality == "output" and v.type == "Real"]
+                   for name, model in self.models.items()}
+        self.columns = ["time"] + column_names(outputs)
+        self._loop_columns = ["time"] + [self.prefixes[name] + v.name
+                                         for name, variables in outputs.items() for v in variables]
+
+    def _prefixes(self):
+        """{component: "plant." or "controller."}; ValueError unless the scenario is the
+        pair, connected as the loop connects it."""
+        models = {name: model.description.modelName for name, model in self.models.items()}
+        roles = {model: name for name, model in models.items()}
+        if sorted(models.values()) != sorted(PREFIXES):
+            raise ValueError(f"--engine loop: {self.scenario.name} is not made of a SpacecraftPlant and an "
+                             f"AttitudeController (its FMUs: {', '.join(sorted(models.values()))}).")
+        plant, controller = roles["SpacecraftPlant"], roles["AttitudeController"]
+        expected = {(plant, v.name, controller, v.name) for v in self.models[controller].description.modelVariables
+                    if v.causality == "input"}
+        expected |= {(controller, v.name, plant, v.name) for v in self.models[plant].description.modelVariables
+                     if v.causality == "input"}
+        given = {(c.start_element, c.start_connector, c.end_element, c.end_connector)
+                 for c in self.scenario.connections}
+        if given != expected:
+            raise ValueError(f"--engine loop: the connections of {self.scenario.name} are not AttitudeLoop's "
+                             f"(missing: {sorted(expected - given)[:3]}, other: {sorted(given - expected)[:3]}).")
+        return {name: PREFIXES[model] for name, model in models.items()}
+
+    def close(self):
+        loop = getattr(self, "_loop", None)
+        if loop is not None:
+            loop.close()
+        super().close()
+
+    def run(self, step_size=None, stop_time=None, parameters=None, ordering=None,
+            record_interval=None, progress=None, coupling=None, tolerance=None):
+        """As Master.run, in the loop FMU; ordering must be Gauss–Seidel."""
+        if ordering not in (None, "gauss-seidel"):
+            raise ValueError("--engine loop makes the Gauss-Seidel exchange only; use the master for "
+                             f"ordering {ordering!r}.")
+        coupling = "hold" if coupling is None else coupling
+        if coupling not in COUPLINGS:
+            raise ValueError(f"coupling {coupling!r} is not one of {', '.join(COUPLINGS)}.")
+        step_size, stop_time, _, record_interval, _ = self._options(step_size, stop_time, None, record_interval)
+        values = self.parameter_values(parameters or {})
+        loop_values = {f"loop.{self.prefixes[name]}{variable}": value
+                       for name, pairs in values.items() for variable, value in pairs}
+        loop_values |= {"loop.loopStep": step_size, "loop.coupling": COUPLINGS.index(coupling) + 1}
+        failure = None
+        try:
+            result = self._loop.run(step_size=step_size, stop_time=stop_time, parameters=loop_values,
+                                    record_interval=record_interval, progress=progress, tolerance=tolerance)
+        except SimulationStopped as stopped:
+            result, failure = stopped.result, (stopped.instance, stopped.function, stopped.status, stopped.time)
+        finally:
+            self.last_messages = self._loop.last_messages
+        recorded = np.zeros(len(result.values), dtype=[(name, np.float64) for name in self.columns])
+        for name, loop_name in zip(self.columns, self._loop_columns):
+            recorded[name] = result.values[loop_name]
+        return self._result(recorded, failure, step_size, "gauss-seidel", record_interval, values,
+                            coupling=coupling)

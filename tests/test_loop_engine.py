@@ -1,0 +1,69 @@
+"""--engine loop: a plant–controller scenario run in the AttitudeLoop FMU
+(orchestration.loop_engine) gives the two-FMU master's run: the same columns and rows to
+1e-12 rad on every shipped scenario (also where the run stops early), the same summary and
+batch rows, under each coupling; Jacobi ordering and a scenario that is not the pair are
+refused."""
+import dataclasses
+
+import numpy as np
+import pytest
+
+from orchestration import SimulationStopped, load_scenario, scenario_names, simulate
+from orchestration.batch import RunOptions, montecarlo_specs, run_batch, MonteCarloRanges
+from orchestration.metrics import rotation_angle, summarize, vector
+
+
+def run(name, engine, **options):
+    try:
+        return simulate(name, engine=engine, **options), None
+    except SimulationStopped as stopped:
+        return stopped.result, stopped
+
+
+def assert_same_run(master, loop):
+    assert loop.engine == "loop" and master.engine == "master"
+    assert loop.values.dtype.names == master.values.dtype.names
+    assert len(loop.values) == len(master.values)
+    angle = np.radians(rotation_angle(vector(loop.values, "Lambda", 4), vector(master.values, "Lambda", 4)))
+    assert np.max(angle, initial=0.0) <= 1e-12
+    for name in master.values.dtype.names:
+        scale = max(1.0, np.max(np.abs(master.values[name]), initial=0.0))
+        assert np.max(np.abs(loop.values[name] - master.values[name]), initial=0.0) <= 1e-12 * scale, name
+    assert loop.parameters == master.parameters
+
+
+@pytest.mark.parametrize("name", scenario_names())
+def test_the_loop_engine_gives_the_masters_run(name):
+    (master, master_stop), (loop, loop_stop) = run(name, "master"), run(name, "loop")
+    assert_same_run(master, loop)
+    assert (master_stop is None) == (loop_stop is None)
+    if master_stop is not None:
+        assert (loop_stop.status, loop_stop.time) == (master_stop.status, master_stop.time)
+    assert summarize(loop.values) == summarize(master.values)
+
+
+@pytest.mark.parametrize("coupling", ["derivatives", "extrapolate"])
+def test_the_loop_engine_takes_the_coupling(coupling):
+    options = {"stop_time": 100.0, "coupling": coupling}
+    master, loop = run("paper-tracking", "master", **options)[0], run("paper-tracking", "loop", **options)[0]
+    assert loop.coupling == coupling
+    assert_same_run(master, loop)
+
+
+def test_a_batch_gives_the_same_rows():
+    scenario = load_scenario("paper-tracking")
+    specs = montecarlo_specs(scenario, 4, 7, MonteCarloRanges(attitude=True, omega=(0.0, 0.01)), {})
+    rows = {}
+    for engine in ("master", "loop"):
+        batch = run_batch(scenario, specs, RunOptions(stop_time=20.0, engine=engine), workers=0)
+        rows[engine] = [{k: v for k, v in row.items() if k != "messages"} for row in batch.rows]
+    assert rows["loop"] == rows["master"]
+
+
+def test_jacobi_and_a_scenario_that_is_not_the_pair_are_refused():
+    with pytest.raises(ValueError, match="Gauss-Seidel exchange only"):
+        simulate("problem1-euler", engine="loop", ordering="jacobi", stop_time=1.0)
+    scenario = load_scenario("problem1-euler")
+    fewer = dataclasses.replace(scenario, connections=scenario.connections[1:])
+    with pytest.raises(ValueError, match="are not AttitudeLoop's"):
+        simulate(fewer, engine="loop", stop_time=1.0)
