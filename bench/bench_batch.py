@@ -16,14 +16,13 @@ Every variant's rows are checked to be the same as the serial path's.
     python bench/bench_batch.py [--runs N] [--stop T]
 """
 
-import argparse
 import logging
 import multiprocessing
 import resource
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from common import header
+from common import header, monte_carlo_arguments
 
 from orchestration.batch import RunOptions, montecarlo_specs, run_batch
 
@@ -47,11 +46,7 @@ def ready(_):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=200)
-    parser.add_argument("--stop", type=float, default=100.0)
-    parser.add_argument("--seed", type=int, default=2021)
-    arguments = parser.parse_args()
+    arguments = monte_carlo_arguments(__doc__.splitlines()[0])
     from distributed import Client, LocalCluster
 
     header(f"batch throughput: Monte Carlo of {NAME}, {arguments.runs} runs of "

@@ -1,5 +1,6 @@
 """Shared pieces of the benchmarks: the machine, timing, the C harness and its spec."""
 
+import argparse
 import math
 import os
 import platform
@@ -123,3 +124,12 @@ def run_harness(harness, spec, repeats=5):
         parts = rest.split()
         figures[key] = [float(p) for p in parts] if key == "final_row" else float(parts[0])
     return figures
+
+
+def monte_carlo_arguments(description):
+    """The options of the Monte Carlo benchmarks: --runs, --stop (s), --seed."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--runs", type=int, default=200)
+    parser.add_argument("--stop", type=float, default=100.0)
+    parser.add_argument("--seed", type=int, default=2021)
+    return parser.parse_args()

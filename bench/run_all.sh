@@ -36,6 +36,7 @@ log="bench/results/run-$(date +%Y%m%d-%H%M%S).txt"
     "$PROJECT_PYTHON" bench/bench_scipy.py
     "$PROJECT_PYTHON" bench/bench_coupling.py
     "$PROJECT_PYTHON" bench/bench_tolerance.py
+    "$PROJECT_PYTHON" bench/bench_engines.py
     echo
     "$PROJECT_PYTHON" bench/bench_model_exchange.py
     echo
