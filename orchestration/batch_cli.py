@@ -23,6 +23,7 @@ from pathlib import Path
 
 from .batch import (STATUSES, MonteCarloRanges, RunOptions, default_workers, montecarlo_specs,
                     parse_range, parse_vary, run_batch, sweep_specs, write_csv, write_parquet)
+from .loop_engine import runs_in_loop
 from .master import COUPLINGS, ENGINES, INTERFACES, parse_assignment
 from .model_exchange import DEFAULT_RTOL, SOLVERS
 from .scenario import ORDERINGS, load_scenario
@@ -105,8 +106,16 @@ def interface_arguments(arguments):
 
 
 def engine_arguments(arguments):
-    """The engine of --engine for co-simulation (none for model exchange)."""
+    """The engine of --engine for co-simulation (none for model exchange), auto resolved."""
     return {"engine": arguments.engine} if arguments.interface == "co-simulation" else {}
+
+
+def _resolve_engine(arguments, scenario):
+    """--engine auto as loop when the scenario is the plant-controller pair and the ordering
+    Gauss-Seidel, else master."""
+    if arguments.engine == "auto":
+        ordering = arguments.ordering or scenario.ordering
+        arguments.engine = "loop" if ordering == "gauss-seidel" and runs_in_loop(scenario) else "master"
     return {"solver": arguments.solver, "rtol": arguments.rtol}
 
 
@@ -124,10 +133,11 @@ def _common_options(parser):
                         help="how the torque is applied over a step: held (hold, the default), "
                              "interpolated with the controller's derivative (derivatives) or "
                              "extrapolated from the last two points (extrapolate)")
-    parser.add_argument("--engine", choices=ENGINES, default="master",
+    parser.add_argument("--engine", choices=ENGINES + ("auto",), default="auto",
                         help="who runs the plant-controller pair: the two FMUs under the fmpy master "
-                             "(master, the default) or the AttitudeLoop FMU, which makes the same "
-                             "exchange in C (loop; Gauss-Seidel only, the same results)")
+                             "(master) or the AttitudeLoop FMU, which makes the same exchange in C "
+                             "(loop; Gauss-Seidel only, the same rows, about 2x the runs/s); auto, "
+                             "the default: loop where the scenario and the ordering allow it")
     parser.add_argument("--tolerance", type=float, metavar="RTOL",
                         help="relative tolerance for the FMUs' fmi2SetupExperiment: the plant then integrates "
                              "each step with error-controlled Dormand-Prince 5(4) steps to it (default: "
@@ -178,6 +188,7 @@ def _montecarlo(arguments):
 
 def _run(arguments, command, specs, described, scenario=None):
     scenario = scenario or load_scenario(arguments.scenario)
+    _resolve_engine(arguments, scenario)
     options = RunOptions(step_size=arguments.step, stop_time=arguments.stop,
                          ordering=arguments.ordering, record_interval=arguments.record_interval,
                          interface=arguments.interface, **interface_arguments(arguments),

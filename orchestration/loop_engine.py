@@ -22,6 +22,15 @@ LOOP = "AttitudeLoop"
 PREFIXES = {"SpacecraftPlant": "plant.", "AttitudeController": "controller."}
 
 
+def runs_in_loop(scenario):
+    """Whether `scenario` is the plant–controller pair LoopMaster runs."""
+    try:
+        LoopMaster(scenario).close()
+    except ValueError:
+        return False
+    return True
+
+
 class LoopMaster(Master):
     """A Master of the plant–controller scenario (its two FMUs read, for the names, types
     and columns, never instantiated) that runs the AttitudeLoop FMU instead."""

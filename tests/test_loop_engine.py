@@ -2,14 +2,17 @@
 (orchestration.loop_engine) gives the two-FMU master's run: the same columns and rows to
 1e-12 rad on every shipped scenario (also where the run stops early), the same summary and
 batch rows, under each coupling; Jacobi ordering and a scenario that is not the pair are
-refused."""
+refused. Batch commands take the loop engine by default where it applies (--engine auto)
+and say which ran."""
 import dataclasses
+import json
 
 import numpy as np
 import pytest
 
 from orchestration import SimulationStopped, load_scenario, scenario_names, simulate
-from orchestration.batch import RunOptions, montecarlo_specs, run_batch, MonteCarloRanges
+from orchestration.batch import MonteCarloRanges, RunOptions, montecarlo_specs, run_batch
+from orchestration.cli import main
 from orchestration.metrics import rotation_angle, summarize, vector
 
 
@@ -67,3 +70,12 @@ def test_jacobi_and_a_scenario_that_is_not_the_pair_are_refused():
     fewer = dataclasses.replace(scenario, connections=scenario.connections[1:])
     with pytest.raises(ValueError, match="are not AttitudeLoop's"):
         simulate(fewer, engine="loop", stop_time=1.0)
+
+
+@pytest.mark.parametrize("ordering, engine", [(None, "loop"), ("jacobi", "master")])
+def test_batches_take_the_loop_engine_where_they_can(tmp_path, capsys, ordering, engine):
+    arguments = ["montecarlo", "paper-tracking", "--runs", "2", "--seed", "1", "--stop", "1", "--workers", "0",
+                 "--no-plots", "--progress", "none", "--out", str(tmp_path)]
+    assert main(arguments + (["--ordering", ordering] if ordering else [])) == 0
+    assert f"engine {engine}" in capsys.readouterr().out
+    assert json.loads((tmp_path / "batch.json").read_text())["engine"] == engine
