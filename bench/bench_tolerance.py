@@ -1,6 +1,8 @@
 """The plant's two integrators under the fmpy master, side by side: fixed RK4 steps of
 internalStep (no tolerance) and error-controlled Dormand-Prince 5(4) steps at the
-importer's relative tolerance (Master.run(tolerance=...), CLI --tolerance): µs per
+importer's relative tolerance (Master.run(tolerance=...), CLI --tolerance), with the two
+FMUs and with the pair in the AttitudeLoop FMU (--engine loop), both under the fmpy
+master: µs per
 communication step (best of --repeats whole runs), the plant's internal steps per
 communication step (its internalSteps after the run) and the largest attitude difference
 to the ideal co-simulation (exact plant, held torque: tests/reference/*_cosim_H*.csv).
@@ -16,6 +18,7 @@ from fmpy.util import read_csv
 
 from common import ROOT, best_of, header
 
+from orchestration.loop_engine import LoopMaster
 from orchestration.master import Master
 from orchestration.metrics import rotation_angle, vector
 
@@ -25,8 +28,12 @@ TARGET_US = 10.0
 
 
 def internal_steps(master):
-    plant = master._instances["plant"]
-    return plant.slave.getInteger([plant.model.variables["internalSteps"].valueReference])[0]
+    """The plant's internalSteps after the run (of the loop's plant for the loop engine)."""
+    if isinstance(master, LoopMaster):
+        plant, name = master._loop._instances["loop"], "plant.internalSteps"
+    else:
+        plant, name = master._instances["plant"], "internalSteps"
+    return plant.slave.getInteger([plant.model.variables[name].valueReference])[0]
 
 
 def main():
@@ -34,11 +41,11 @@ def main():
     parser.add_argument("--repeats", type=int, default=5)
     arguments = parser.parse_args()
     header("The plant's integrators: fixed RK4 against Dormand-Prince 5(4) at a tolerance")
-    for name, step in SCENARIOS:
+    for (name, step), engine in ((s, e) for s in SCENARIOS for e in (Master, LoopMaster)):
         ideal = read_csv(ROOT / "tests" / "reference" / f"{name}_cosim_H{step:g}.csv")
-        with Master(name) as master:
+        with engine(name) as master:
             n_steps = round((master.scenario.stop_time - master.scenario.start_time) / step)
-            print(f"{name}: H = {step:g} s, {n_steps} steps")
+            print(f"{name}, engine {master.engine}: H = {step:g} s, {n_steps} steps")
             print(f"  {'tolerance':<10} {'µs/step':>9} {'internal steps/step':>20} {'vs ideal (rad)':>15}")
             for tolerance in TOLERANCES:
                 best, _ = best_of(lambda: master.run(step_size=step, tolerance=tolerance), arguments.repeats)
