@@ -24,7 +24,6 @@ the default environment. Every variant's rows are checked to be the same.
     python bench/bench_batch.py [--runs N] [--stop T]
 """
 
-import argparse
 import logging
 import multiprocessing
 import os
@@ -32,7 +31,7 @@ import resource
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from common import header
+from common import header, monte_carlo_arguments
 
 from orchestration import Master
 from orchestration.batch import RunOptions, montecarlo_specs, run_batch, run_row
@@ -114,11 +113,7 @@ def chunk_costs(scheduler, seed):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=200)
-    parser.add_argument("--stop", type=float, default=100.0)
-    parser.add_argument("--seed", type=int, default=2021)
-    arguments = parser.parse_args()
+    arguments = monte_carlo_arguments(__doc__.splitlines()[0])
 
     header(f"batch throughput: Monte Carlo of {NAME}, {arguments.runs} runs of "
            f"{arguments.stop:g} s")

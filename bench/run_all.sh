@@ -34,6 +34,9 @@ log="bench/results/run-$(date +%Y%m%d-%H%M%S).txt"
     "$PROJECT_PYTHON" bench/bench_batch.py
     echo
     "$PROJECT_PYTHON" bench/bench_scipy.py
+    "$PROJECT_PYTHON" bench/bench_coupling.py
+    "$PROJECT_PYTHON" bench/bench_tolerance.py
+    "$PROJECT_PYTHON" bench/bench_engines.py
     echo
     "$PROJECT_PYTHON" bench/bench_model_exchange.py
     "$PROJECT_PYTHON" bench/bench_startup.py

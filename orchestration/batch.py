@@ -75,10 +75,12 @@ from pathlib import Path
 import numpy as np
 from fmpy.fmi2 import fmi2Discard
 
-from .master import (INTERFACES, Master, ParameterError, SetupError, SimulationStopped, convert,
-                     settable_variable, split_name)
+from .interfaces import COUPLINGS, DEFAULT_RTOL, ENGINES, INTERFACES
+from .loop_engine import LoopMaster
+from .master import (Master, ParameterError, SetupError, SimulationStopped, convert, settable_variable,
+                     split_name)
 from .metrics import rotation_angle, summarize
-from .model_exchange import DEFAULT_RTOL, ModelExchangeMaster
+from .model_exchange import ModelExchangeMaster
 from .scenario import ORDERINGS, load_scenario
 
 STATUSES = ("ok", "discard", "error")
@@ -133,6 +135,9 @@ class RunOptions:
     interface: str = "co-simulation"
     solver: str | None = None
     rtol: float | None = None
+    coupling: str | None = None     # co-simulation: one of interfaces.COUPLINGS; None: hold
+    tolerance: float | None = None  # co-simulation: the FMUs' relative tolerance; None: none
+    engine: str = "master"          # co-simulation: one of interfaces.ENGINES
 
     def as_dict(self):
         """The keyword arguments of the master's run()."""
@@ -140,13 +145,19 @@ class RunOptions:
                    "ordering": self.ordering, "record_interval": self.record_interval}
         if self.interface == "model-exchange":
             options.update({"solver": self.solver or "cvode", "rtol": self.rtol or DEFAULT_RTOL})
+        else:
+            options.update({"coupling": self.coupling, "tolerance": self.tolerance})
         return options
 
     def master(self, scenario):
-        """A master of `scenario` for the interface."""
+        """A master of `scenario` for the interface and the engine."""
         if self.interface not in INTERFACES:
             raise ValueError(f"interface {self.interface!r} is not one of {', '.join(INTERFACES)}.")
-        return ModelExchangeMaster(scenario) if self.interface == "model-exchange" else Master(scenario)
+        if self.engine not in ENGINES:
+            raise ValueError(f"engine {self.engine!r} is not one of {', '.join(ENGINES)}.")
+        if self.interface == "model-exchange":
+            return ModelExchangeMaster(scenario)
+        return LoopMaster(scenario) if self.engine == "loop" else Master(scenario)
 
 
 @dataclass
@@ -620,6 +631,8 @@ def run_batch(scenario, specs, options=None, workers=None, scheduler=None, progr
         raise ValueError("Two runs of the batch have the same index.")
     if options.ordering is not None and options.ordering not in ORDERINGS:
         raise ValueError(f"ordering {options.ordering!r} is not one of {', '.join(ORDERINGS)}.")
+    if options.coupling is not None and options.coupling not in COUPLINGS:
+        raise ValueError(f"coupling {options.coupling!r} is not one of {', '.join(COUPLINGS)}.")
     scenario = _scenario_of(scenario)
     started = _time.perf_counter()
     rows, interrupted = [], False

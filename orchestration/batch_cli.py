@@ -27,7 +27,7 @@ from pathlib import Path
 
 from .arguments import (check_experiment, counting_number, natural_number, parsed_by,
                         positive_float)
-from .interfaces import DEFAULT_RTOL, INTERFACES, SOLVERS
+from .interfaces import COUPLINGS, DEFAULT_RTOL, ENGINES, INTERFACES, SOLVERS
 from .scenario import ORDERINGS
 
 EXIT_INTERRUPTED = 130
@@ -106,10 +106,26 @@ def add_interface_options(parser):
 
 
 def interface_arguments(arguments):
-    """The run() keywords of --interface, --solver, --rtol (none for co-simulation)."""
+    """The run() keywords of --interface, --solver, --rtol, or of --coupling and --tolerance
+    for co-simulation."""
     if arguments.interface == "co-simulation":
-        return {}
+        return {"coupling": arguments.coupling or "hold", "tolerance": arguments.tolerance}
     return {"solver": arguments.solver, "rtol": arguments.rtol}
+
+
+def engine_arguments(arguments):
+    """The engine of --engine for co-simulation (none for model exchange), auto resolved."""
+    return {"engine": arguments.engine} if arguments.interface == "co-simulation" else {}
+
+
+def _resolve_engine(arguments, scenario):
+    """--engine auto as loop when the scenario is the plant-controller pair and the ordering
+    Gauss-Seidel, else master."""
+    from .loop_engine import runs_in_loop
+
+    if arguments.engine == "auto":
+        ordering = arguments.ordering or scenario.ordering
+        arguments.engine = "loop" if ordering == "gauss-seidel" and runs_in_loop(scenario) else "master"
 
 
 def _common_options(parser):
@@ -122,6 +138,19 @@ def _common_options(parser):
                         help="stop time in s (default: the scenario's)")
     parser.add_argument("--ordering", choices=ORDERINGS,
                         help="exchange order (default: the scenario's)")
+    parser.add_argument("--coupling", choices=COUPLINGS,
+                        help="how the torque is applied over a step: held (hold, the default), "
+                             "interpolated with the controller's derivative (derivatives) or "
+                             "extrapolated from the last two points (extrapolate)")
+    parser.add_argument("--engine", choices=ENGINES + ("auto",), default="auto",
+                        help="who runs the plant-controller pair: the two FMUs under the fmpy master "
+                             "(master) or the AttitudeLoop FMU, which makes the same exchange in C "
+                             "(loop; Gauss-Seidel only, the same rows, about 2x the runs/s); auto, "
+                             "the default: loop where the scenario and the ordering allow it")
+    parser.add_argument("--tolerance", type=positive_float, metavar="RTOL",
+                        help="relative tolerance for the FMUs' fmi2SetupExperiment: the plant then "
+                             "integrates each step with error-controlled Dormand-Prince 5(4) steps "
+                             "to it (default: none, fixed RK4 steps of internalStep)")
     parser.add_argument("--record-interval", type=counting_number, metavar="N",
                         help="record every N-th communication point, which the metrics are "
                              "computed from (default: the scenario's)")
@@ -179,9 +208,11 @@ def _run(arguments, command, specs, described, scenario=None):
     with Master(scenario) as master:
         for warning in unmatched_law_targets(master, specs):
             print(f"warning: {warning}", file=sys.stderr)
+    _resolve_engine(arguments, scenario)
     options = RunOptions(step_size=arguments.step, stop_time=arguments.stop,
                          ordering=arguments.ordering, record_interval=arguments.record_interval,
-                         interface=arguments.interface, **interface_arguments(arguments))
+                         interface=arguments.interface, **interface_arguments(arguments),
+                         **engine_arguments(arguments))
     out = arguments.out or Path("results") / f"{scenario.name}-{command}"
     reporter = Progress(arguments.progress, f"{scenario.name} {command}", len(specs))
     try:
@@ -202,6 +233,7 @@ def _run(arguments, command, specs, described, scenario=None):
         "set": arguments.set, "step": arguments.step, "stop": arguments.stop,
         "ordering": arguments.ordering, "record_interval": arguments.record_interval,
         "interface": arguments.interface, **interface_arguments(arguments),
+        **engine_arguments(arguments),
         "runs_planned": batch.runs, "runs_done": len(batch.rows), "counts": counts,
         "interrupted": batch.interrupted, "wall_time_s": round(batch.wall_time, 3),
         "workers": batch.workers, "scheduler": arguments.scheduler,
@@ -219,9 +251,10 @@ def _run(arguments, command, specs, described, scenario=None):
         written += plot_batch(batch, out, title=f"{scenario.name} {command}")
 
     rate = len(batch.rows) / batch.wall_time if batch.wall_time > 0 else math.inf
+    engine = f", engine {arguments.engine}" if arguments.interface == "co-simulation" else ""
     print(f"{scenario.name} {command}: {len(batch.rows)} of {batch.runs} runs "
           f"({', '.join(f'{counts[s]} {s}' for s in STATUSES)}) in {batch.wall_time:.2f} s "
-          f"{batch.how} ({rate:.3g} runs/s)")
+          f"{batch.how}{engine} ({rate:.3g} runs/s)")
     if no_figures:
         print(no_figures)
     if batch.interrupted:

@@ -1,6 +1,6 @@
-"""The FMI interfaces a scenario runs through, and the solvers of model exchange: the
-names the command line offers, kept apart from the masters so that `--help` imports
-neither NumPy nor FMPy."""
+"""The FMI interfaces a scenario runs through, the couplings and engines of co-simulation
+and the solvers of model exchange: the names the command line offers, kept apart from the
+masters so that `--help` imports neither NumPy nor FMPy."""
 
 INTERFACES = ("co-simulation", "model-exchange")
 """co-simulation: orchestration.master (fixed communication steps, inputs held);
@@ -11,3 +11,11 @@ SOLVERS = ("cvode", "DOP853", "RK45", "Radau", "BDF", "LSODA")
 
 DEFAULT_RTOL = 1e-10
 """Model exchange: the solver's relative tolerance."""
+
+COUPLINGS = ("hold", "derivatives", "extrapolate")
+"""Co-simulation: the torque over a step held at its value at t_k, interpolated with the
+controller's derivative dM_c/dt, or extrapolated from the last two communication points."""
+
+ENGINES = ("master", "loop")
+"""Co-simulation: the two-FMU fmpy master, or the plant-controller pair in the AttitudeLoop
+FMU (orchestration.loop_engine)."""

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "attitude.h"
+#include "dopri5.h"
 #include "dynamics.h"
 #include "linalg.h"
 #include "plant.h"
@@ -18,12 +19,25 @@
  * back to unit norm (docs/MODEL.md, "Model exchange"). */
 #define QUATERNION_NORM_RATE 1.0
 
+/* The error scales of the adaptive steps: an attitude error below 1e-3 (rad for
+ * the angles) and a rate error below 1e-5 rad/s count as absolute. */
+#define ADAPTIVE_ATTITUDE_SCALE 1e-3
+#define ADAPTIVE_RATE_SCALE 1e-5
+
+/* What the right-hand side reads: the plant, and the start of the step, from
+ * which the torque M_c + dM_c/dt (t - t_k) is interpolated (held when the rate is 0). */
+typedef struct {
+    const plant_data *plant;
+    double step_start;   /* s */
+} plant_rhs_context;
+
 /* The right-hand side of the plant, x = (p, omega): the kinematics
  * k dp/dt = B(p) [omega - S(p) omega0] (12), (13), (19), (25) and
  * Euler's equation J domega/dt = M_c + M_g - [omega x] J omega (28). */
 static void plant_rhs(double time, const double x[], double x_dot[], const void *context)
 {
-    const plant_data *d = context;
+    const plant_rhs_context *c = context;
+    const plant_data *d = c->plant;
     const attitude_parameterization *set = attitude_parameterization_of(d->parameterization);
     const double *omega = &x[set->size];
     double s[3][3], s_omega0[3], omega_relative[3];
@@ -37,7 +51,8 @@ static void plant_rhs(double time, const double x[], double x_dot[], const void 
         gravity_gradient_torque(mat3_const(s), d->inertia, d->n, (reference_frame)d->reference_frame, time, torque);
     }
     gyroscopic_torque(d->inertia, omega, gyroscopic);
-    for (int i = 0; i < 3; i++) torque[i] += d->m_c[i] - gyroscopic[i];
+    const double elapsed = time - c->step_start;
+    for (int i = 0; i < 3; i++) torque[i] += d->m_c[i] + d->m_c_rate[i] * elapsed - gyroscopic[i];
     mat3_mul_vec(d->inertia_inverse, torque, &x_dot[set->size]);
 }
 
@@ -119,7 +134,7 @@ fmu_status plant_outputs(void *data, double time, const fmu_instance *instance)
 
 /* After each RK4 step: the quaternion back to unit norm; MRP with
  * sigma^T sigma > 1 switched to the shadow set -sigma / sigma^T sigma. */
-static void plant_project(plant_data *d, double x[])
+static void plant_project(const plant_data *d, double x[])
 {
     if (d->parameterization == ATTITUDE_QUATERNION) {
         const double norm = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
@@ -178,28 +193,108 @@ static fmu_status plant_singular(const plant_data *d, const double x[], double t
     return FMU_OK;
 }
 
+/* After each internal step at time t: a finite state, projected, not singular. */
+static fmu_status after_internal_step(const plant_data *d, double x[], int size, double t,
+                                      const fmu_instance *instance)
+{
+    if (!state_finite(x, size, t, instance)) return FMU_ERROR;
+    plant_project(d, x);
+    return plant_singular(d, x, t, FMU_DISCARD, instance);
+}
+
+/* Without a tolerance: n = ceil(step / internalStep) equal RK4 steps. */
+static fmu_status fixed_steps(plant_data *d, double x[], int size, double time, double step,
+                              const plant_rhs_context *context, const fmu_instance *instance)
+{
+    int n_steps;
+    if (!substep_count(instance, "internalStep", step, d->internal_step, &n_steps)) return FMU_ERROR;
+    const double h = step / n_steps;
+    for (int i = 0; i < n_steps; i++) {
+        const double t = time + i * h;
+        rk4_step(plant_rhs, context, size, t, h, x);
+        const fmu_status status = after_internal_step(d, x, size, t + h, instance);
+        if (status != FMU_OK) return status;
+    }
+    d->internal_steps = n_steps;
+    return FMU_OK;
+}
+
+/* With the importer's relative tolerance: Dormand-Prince 5(4) steps, each
+ * within it, the first one tried the last one proposed (at first internalStep). */
+static fmu_status adaptive_steps(plant_data *d, double x[], int size, double time, double step,
+                                 double tolerance, const plant_rhs_context *context, const fmu_instance *instance)
+{
+    /* below these the error of the attitude (1, rad) and of omega (rad/s) counts as absolute */
+    double scale[RK4_MAX_STATES];
+    for (int i = 0; i < size; i++) scale[i] = i < size - 3 ? ADAPTIVE_ATTITUDE_SCALE : ADAPTIVE_RATE_SCALE;
+    dopri5_control control = {tolerance, scale, d->adaptive_step > 0.0 ? d->adaptive_step : d->internal_step};
+    double t = time;
+    const double end = time + step;
+    int steps = 0, rejected = 0;
+    while (t < end) {
+        if (steps + rejected >= MAX_SUBSTEPS_PER_CALL ||
+            !dopri5_advance(plant_rhs, context, size, &t, end, x, &control, &rejected)) {
+            fmu_log(instance, FMU_ERROR, "the relative tolerance %g cannot be met from t = %.17g s (%d steps, %d "
+                    "rejected)", tolerance, t, steps, rejected);
+            return FMU_ERROR;
+        }
+        steps++;
+        const fmu_status status = after_internal_step(d, x, size, t, instance);
+        if (status != FMU_OK) return status;
+    }
+    d->adaptive_step = control.step;
+    d->internal_steps = steps;
+    return FMU_OK;
+}
+
 fmu_status plant_step(void *data, double time, double step, const fmu_instance *instance)
 {
     plant_data *d = data;
     const attitude_parameterization *set = integrated_set(d, instance);
     if (!set) return FMU_ERROR;
-    int n_steps;
-    if (!substep_count(instance, "internalStep", step, d->internal_step, &n_steps)) return FMU_ERROR;
-    const double h = step / n_steps;
     const int size = set->size + 3;
     double x[RK4_MAX_STATES];
     memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
     memcpy(&x[set->size], d->omega, sizeof d->omega);
-    for (int i = 0; i < n_steps; i++) {
-        const double t = time + i * h;
-        rk4_step(plant_rhs, d, size, t, h, x);
-        if (!state_finite(x, size, t + h, instance)) return FMU_ERROR;
-        plant_project(d, x);
-        const fmu_status singular = plant_singular(d, x, t + h, FMU_DISCARD, instance);
-        if (singular != FMU_OK) return singular;
-    }
+    const plant_rhs_context context = {d, time};
+    const double tolerance = fmu_relative_tolerance(instance);
+    const fmu_status status = tolerance > 0.0 ? adaptive_steps(d, x, size, time, step, tolerance, &context, instance)
+                                              : fixed_steps(d, x, size, time, step, &context, instance);
+    if (status != FMU_OK) return status;
     memcpy(d->attitude, x, (size_t)set->size * sizeof(double));
     memcpy(d->omega, &x[set->size], sizeof d->omega);
+    return FMU_OK;
+}
+
+/* The outputs' derivatives along the motion: each attitude output's
+ * kinematics (12), (13), (19), (25) at the relative rate omega - S omega0,
+ * domega/dt from Euler's equation (28) under the torque M_c given, and the
+ * rate of M_g (docs/MODEL.md, "Input and output derivatives"). */
+fmu_status plant_output_rates(void *data, double time, const fmu_instance *instance)
+{
+    plant_data *d = data;
+    const attitude_parameterization *set = integrated_set(d, instance);
+    if (!set) return FMU_ERROR;
+    double x[RK4_MAX_STATES], x_dot[RK4_MAX_STATES];
+    memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
+    memcpy(&x[set->size], d->omega, sizeof d->omega);
+    const plant_rhs_context context = {d, time};
+    plant_rhs(time, x, x_dot, &context);
+    memcpy(d->omega_dot, &x_dot[set->size], sizeof d->omega_dot);
+
+    double s[3][3], s_omega0[3], omega_relative[3];
+    set->dcm(d->attitude, s);
+    mat3_mul_vec(s, d->omega0, s_omega0);
+    for (int i = 0; i < 3; i++) omega_relative[i] = d->omega[i] - s_omega0[i];
+    attitude_rate(&ATTITUDE_EULER312_SET, d->phi, omega_relative, d->phi_rate);
+    attitude_rate(&ATTITUDE_QUATERNION_SET, d->lambda, omega_relative, d->lambda_rate);
+    attitude_rate(&ATTITUDE_RODRIGUES_SET, d->q, omega_relative, d->q_rate);
+    attitude_rate(&ATTITUDE_MRP_SET, d->sigma, omega_relative, d->sigma_rate);
+    memset(d->m_g_rate, 0, sizeof d->m_g_rate);
+    if (d->gravity_gradient) {
+        gravity_gradient_torque_rate(s, d->inertia, d->n, (reference_frame)d->reference_frame, time, omega_relative,
+                                     d->m_g_rate);
+    }
     return FMU_OK;
 }
 
@@ -215,7 +310,8 @@ fmu_status plant_derivatives(void *data, double time, const fmu_instance *instan
     double x[RK4_MAX_STATES], x_dot[RK4_MAX_STATES];
     memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
     memcpy(&x[set->size], d->omega, sizeof d->omega);
-    plant_rhs(time, x, x_dot, d);
+    const plant_rhs_context context = {d, time};
+    plant_rhs(time, x, x_dot, &context);
     d->attitude_dot[3] = 0.0;
     memcpy(d->attitude_dot, x_dot, (size_t)set->size * sizeof(double));
     memcpy(d->omega_dot, &x_dot[set->size], sizeof d->omega_dot);

@@ -6,8 +6,9 @@
 #define PLANT_H
 
 typedef struct {
-    /* input */
+    /* input, and its slope over the step (the importer's input derivative, 0: held) */
     double m_c[3];               /* N.m, body axes */
+    double m_c_rate[3];          /* N.m/s */
     /* parameters */
     double inertia[3][3];        /* kg.m2 */
     double mu;                   /* m3/s2 */
@@ -21,6 +22,9 @@ typedef struct {
     double sigma_start[3];
     double omega_start[3];       /* rad/s */
     double internal_step;        /* s */
+    /* the integrator: the next Dormand-Prince step to try (0: none yet), steps of the last call */
+    double adaptive_step;        /* s */
+    int internal_steps;
     double gamma_max;            /* rad */
     double q_norm_max;
     /* state: the set of parameterization (a 3-parameter set leaves attitude[3] = 0) and omega */
@@ -35,6 +39,12 @@ typedef struct {
     double q[3];
     double sigma[3];
     double m_g[3];               /* N.m */
+    /* the outputs' time derivatives (co-simulation's output derivatives; omega's is omega_dot) */
+    double phi_rate[3];          /* rad/s */
+    double lambda_rate[4];       /* 1/s */
+    double q_rate[3];            /* 1/s */
+    double sigma_rate[3];        /* 1/s */
+    double m_g_rate[3];          /* N.m/s */
     /* derived when leaving initialization mode */
     double inertia_inverse[3][3];
     double n;                    /* orbit rate, rad/s */
