@@ -16,7 +16,7 @@ import numpy as np
 
 from .fmus import fmu_path
 from .interfaces import COUPLINGS
-from .master import Master, Result, SimulationStopped, column_names
+from .master import Master, SimulationStopped, column_names
 from .scenario import Component, Scenario
 
 LOOP = "AttitudeLoop"

@@ -29,7 +29,7 @@ from fmpy.fmi2 import FMU2Model, fmi2Discard, fmi2Error, fmi2EventInfo, fmi2Warn
 from scipy.integrate import solve_ivp
 
 from .interfaces import DEFAULT_RTOL, SOLVERS
-from .master import PROGRESS_UPDATES, Master, _Loop
+from .master import PROGRESS_UPDATES, Master
 
 CONTINUE, RETRY, FAIL = 0, 1, -1     # what a failed evaluation tells the solver
 

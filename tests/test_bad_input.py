@@ -15,7 +15,7 @@ import math
 import pytest
 
 from fmu_fixtures import (ALL_FMUS, LOOPS, MODELS, Instance, LOGGER, CallbackFunctions, ALLOCATE, FREE, blob_parts,
-                          description, fmi2CoSimulation, fmi2Discard, fmi2Error, fmi2OK, fmi2Warning, is_loop, isolated,
+                          description, fmi2CoSimulation, fmi2Discard, fmi2Error, fmi2OK, fmi2Warning, isolated,
                           library, qualified, real_outputs, unpacked, vector, vr_array)
 
 PLANT, CONTROLLER = MODELS

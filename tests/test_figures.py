@@ -1,7 +1,6 @@
 """The figures say what they show: tick labels that can be read, and every run counted."""
 
 import matplotlib
-import pytest
 
 from orchestration import simulate
 from orchestration.batch import BatchResult
