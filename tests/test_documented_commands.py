@@ -71,8 +71,8 @@ RULES = [
     Rule(r'^"\$ECOS" (simulate --path \S+ --stepSize 0\.1) --stopTime 2000',
          "a shell variable does not outlive its command here: the ecos path of the line above "
          "is inlined, and the 2000 s run shortened to 20 s",
-         replace=r'"$(.venv/bin/python -c \'import ecospy, pathlib; print(pathlib.Path(ecospy.__file__)'
-                 r'.parent / "binaries" / "ecos")\')" \1 --stopTime 20'),
+         replace="\"$(.venv/bin/python -c 'import ecospy, pathlib; print(pathlib.Path(ecospy.__file__)"
+                 ".parent / \"binaries\" / \"ecos\")')\" \\1 --stopTime 20"),
     Rule(r"^java -jar ~/\.cache/spacecraft-interop/maestro", "the 2000 s scenario in Maestro's "
          "interpreter takes minutes: tests/interop/test_interop_maestro.py runs an exported "
          "multi-model", skip=True),
