@@ -70,7 +70,8 @@ DIRECT_INPUTS = {
     "SpacecraftPlant": {},      # its outputs are its state: no input reaches them directly
     "AttitudeController": {"M_c": ATTITUDE_INPUTS + RATE_INPUTS, "omega_c": ATTITUDE_INPUTS,
                            "omega_c_dot": ATTITUDE_INPUTS + RATE_INPUTS, "V_c": ATTITUDE_INPUTS,
-                           "V_d": ATTITUDE_INPUTS + RATE_INPUTS, "attitudeError": ATTITUDE_INPUTS,
+                           "V_d": ATTITUDE_INPUTS + RATE_INPUTS, "V_d_J": ATTITUDE_INPUTS + RATE_INPUTS,
+                           "attitudeError": ATTITUDE_INPUTS,
                            "Phi_s": []},
     "AttitudeLoop": {},         # no inputs
 }
@@ -78,19 +79,30 @@ DIRECT_INPUTS = {
 
 @pytest.mark.parametrize("model", sorted(DIRECT_INPUTS))
 def test_model_structure_dependencies(model):
-    """Outputs list the inputs of their groups; InitialUnknowns (the same outputs) list
-    those inputs and every parameter, the knowns the initial outputs are computed from,
-    so that no importer assumes a dependency on every input (an absent attribute)."""
+    """Outputs list the inputs of their groups (and, for model exchange, the continuous
+    states they are computed from); InitialUnknowns (the outputs, the states and their
+    derivatives) list the inputs their continuous-time dependencies name and every
+    parameter, the knowns the initial values are computed from, so that no importer
+    assumes a dependency on every input (an absent attribute)."""
     description = fmpy.read_model_description(str(fmu_path(model)))
-    parameters = {v.name for v in description.modelVariables if v.causality == "parameter"}
-    assert [u.variable.name for u in description.initialUnknowns] == [
-        u.variable.name for u in description.outputs]
-    for output, initial in zip(description.outputs, description.initialUnknowns):
+    variables = description.modelVariables
+    parameters = {v.name for v in variables if v.causality == "parameter"}
+    inputs = {v.name for v in variables if v.causality == "input"}
+    derivatives = {v for v in variables if v.derivative is not None}
+    states = {v.derivative.name for v in derivatives}
+    continuous = {u.variable.name: {v.name for v in u.dependencies}
+                  for u in description.outputs + description.derivatives}
+    for output in description.outputs:
         name = output.variable.name.split("[")[0]
-        expected = set(DIRECT_INPUTS[model].get(name, []))
-        assert output.dependencies is not None and initial.dependencies is not None, name
-        assert {v.name for v in output.dependencies} == expected, output.variable.name
-        assert {v.name for v in initial.dependencies} == expected | parameters, initial.variable.name
+        dependencies = continuous[output.variable.name]
+        assert dependencies & inputs == set(DIRECT_INPUTS[model].get(name, [])), output.variable.name
+        assert dependencies - inputs <= states, output.variable.name
+    initial = {u.variable.name: u for u in description.initialUnknowns}
+    assert set(initial) == ({u.variable.name for u in description.outputs} | states
+                            | {v.name for v in derivatives})
+    for name, unknown in initial.items():
+        assert unknown.dependencies is not None, name
+        assert {v.name for v in unknown.dependencies} == (continuous.get(name, set()) & inputs) | parameters, name
 
 
 def _start(variable):
