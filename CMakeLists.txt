@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(attitude_fmu VERSION 0.1.0 LANGUAGES C)
 
-# The FMI 2.0 headers come from the installed fmpy (its c-code folder) or from here.
+# The FMI 2.0 and 3.0 headers come from the installed fmpy (its c-code folder) or from here.
 set(FMI2_HEADERS_DIR "" CACHE PATH "folder holding fmi2Functions.h (default: the installed fmpy's c-code)")
 set(FMU_OUTPUT_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fmus" CACHE PATH "where the built .fmu files are written")
 option(ATTITUDE_SANITIZE "build with -fsanitize=address,undefined" OFF)
@@ -18,8 +18,8 @@ if(NOT FMI2_HEADERS_DIR)
                             "pip install fmpy, or pass -DFMI2_HEADERS_DIR=<folder with fmi2Functions.h>")
     endif()
 endif()
-if(NOT EXISTS "${FMI2_HEADERS_DIR}/fmi2Functions.h")
-    message(FATAL_ERROR "no fmi2Functions.h in FMI2_HEADERS_DIR = ${FMI2_HEADERS_DIR}")
+if(NOT EXISTS "${FMI2_HEADERS_DIR}/fmi2Functions.h" OR NOT EXISTS "${FMI2_HEADERS_DIR}/fmi3Functions.h")
+    message(FATAL_ERROR "no fmi2Functions.h and fmi3Functions.h in FMI2_HEADERS_DIR = ${FMI2_HEADERS_DIR}")
 endif()
 
 set(CMAKE_C_STANDARD 11)
@@ -35,22 +35,31 @@ if(ATTITUDE_SANITIZE)
     add_link_options(-fsanitize=address,undefined)
 endif()
 
+# the binaries/ folder of each edition: FMI 2.0's platform names, FMI 3.0's platform tuples
 if(APPLE)
     set(FMI_PLATFORM darwin64)
+    set(FMI3_PLATFORM x86_64-darwin)
 elseif(WIN32)
     set(FMI_PLATFORM win64)
+    set(FMI3_PLATFORM x86_64-windows)
 else()
     set(FMI_PLATFORM linux64)
+    set(FMI3_PLATFORM ${CMAKE_SYSTEM_PROCESSOR}-linux)
 endif()
 
 set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 file(GLOB ATTITUDE_SOURCES CONFIGURE_DEPENDS ${SRC}/attitude/*.c ${SRC}/spacecraft/*.c)
-# the standard-neutral core (src/fmu) and the FMI 2.0 entry points on it (src/fmi2)
-set(FMI2_LAYER_SOURCES
-    ${SRC}/fmu/continuous_states.c ${SRC}/fmu/instance.c ${SRC}/fmu/log_categories.c ${SRC}/fmu/state_blob.c
-    ${SRC}/fmu/variables.c
+# the standard-neutral core (src/fmu) and the FMI 2.0 and 3.0 entry points on it (src/fmi2, src/fmi3)
+set(CORE_SOURCES
+    ${SRC}/fmu/arrays.c ${SRC}/fmu/continuous_states.c ${SRC}/fmu/instance.c ${SRC}/fmu/life_cycle.c
+    ${SRC}/fmu/log_categories.c ${SRC}/fmu/state_blob.c ${SRC}/fmu/variables.c)
+set(FMI2_LAYER_SOURCES ${CORE_SOURCES}
     ${SRC}/fmi2/fmi2_call_rules.c ${SRC}/fmi2/fmi2_co_simulation.c ${SRC}/fmi2/fmi2_fmu_state.c
     ${SRC}/fmi2/fmi2_functions.c ${SRC}/fmi2/fmi2_model_exchange.c ${SRC}/fmi2/fmi2_variables.c)
+set(FMI3_LAYER_SOURCES ${CORE_SOURCES}
+    ${SRC}/fmi3/fmi3_call_rules.c ${SRC}/fmi3/fmi3_clocks.c ${SRC}/fmi3/fmi3_co_simulation.c
+    ${SRC}/fmi3/fmi3_fmu_state.c ${SRC}/fmi3/fmi3_functions.c ${SRC}/fmi3/fmi3_model_exchange.c
+    ${SRC}/fmi3/fmi3_variables.c)
 set(COMMON_INCLUDES ${SRC}/fmu ${SRC}/attitude ${SRC}/spacecraft)
 
 # The attitude math and the parts both models share.
@@ -58,9 +67,16 @@ add_library(attitude STATIC ${ATTITUDE_SOURCES})
 target_include_directories(attitude PUBLIC ${COMMON_INCLUDES})
 target_link_libraries(attitude PUBLIC m)
 
-# The generic FMI 2.0 layer (co-simulation and model exchange), linked into every FMU.
+# The generic FMI 2.0 and 3.0 layers (co-simulation and model exchange), one linked into each FMU.
 add_library(fmi2_layer OBJECT ${FMI2_LAYER_SOURCES})
 target_include_directories(fmi2_layer PUBLIC ${SRC}/fmu ${SRC}/fmi2 ${FMI2_HEADERS_DIR})
+add_library(fmi3_layer OBJECT ${FMI3_LAYER_SOURCES})
+target_include_directories(fmi3_layer PUBLIC ${SRC}/fmu ${SRC}/fmi3 ${FMI2_HEADERS_DIR})
+# fmi3FunctionTypes.h declares the preemption callbacks without a parameter list
+target_compile_options(fmi3_layer PRIVATE -Wno-strict-prototypes)
+# the modelDescription.xml parts both editions' generators share
+set(DESCRIPTION_SOURCES ${SRC}/fmu/description_xml.c ${SRC}/fmu/units.c ${SRC}/fmu/log_categories.c
+    ${SRC}/spacecraft/enumerations.c)
 
 # add_fmu(NAME TABLE <file> SOURCES <file>...): the FMU NAME from the model
 # sources SOURCES and TABLE, the source of the variable table FMU_MODEL_INFO
@@ -97,16 +113,14 @@ function(add_fmu NAME)
     target_link_libraries(${NAME} PRIVATE attitude)
     set_target_properties(${NAME} PROPERTIES PREFIX "" OUTPUT_NAME ${NAME})
 
-    add_executable(${NAME}_model_description
-        ${SRC}/fmi2/model_description.c ${SRC}/fmu/units.c ${SRC}/fmu/log_categories.c
-        ${FMU_TABLE} ${SRC}/spacecraft/enumerations.c)
+    add_executable(${NAME}_model_description ${SRC}/fmi2/model_description.c ${DESCRIPTION_SOURCES} ${FMU_TABLE})
     target_include_directories(${NAME}_model_description PRIVATE ${model_dirs} ${generated} ${COMMON_INCLUDES})
 
     # sources/ of the FMU: everything needed to compile the binary again
     set(fmu_sources ${model_sources} ${ATTITUDE_SOURCES} ${FMI2_LAYER_SOURCES})
     file(GLOB common_headers CONFIGURE_DEPENDS ${SRC}/fmu/*.h ${SRC}/fmi2/*.h ${SRC}/attitude/*.h
          ${SRC}/spacecraft/*.h)
-    list(REMOVE_ITEM common_headers ${SRC}/fmu/units.h)
+    list(REMOVE_ITEM common_headers ${SRC}/fmu/units.h ${SRC}/fmu/description_xml.h)
     set(fmu_headers ${model_headers} ${common_headers} ${generated}/model_guid.h
         ${FMI2_HEADERS_DIR}/fmi2Functions.h ${FMI2_HEADERS_DIR}/fmi2FunctionTypes.h
         ${FMI2_HEADERS_DIR}/fmi2TypesPlatform.h)
@@ -142,6 +156,39 @@ function(add_fmu NAME)
     add_custom_target(${NAME}_fmu ALL DEPENDS ${fmu} ${fmu_integer})
     install(FILES ${fmu} DESTINATION orchestration/_fmus)
     install(FILES ${fmu_integer} DESTINATION orchestration/_fmus/integer-enumerations)
+
+    # the FMI 3.0 edition: the same model sources and table on the FMI 3.0 layer
+    add_library(${NAME}_fmi3 SHARED ${model_sources} $<TARGET_OBJECTS:fmi3_layer>)
+    target_include_directories(${NAME}_fmi3 PRIVATE ${model_dirs} ${generated} ${FMI2_HEADERS_DIR})
+    target_link_libraries(${NAME}_fmi3 PRIVATE attitude)
+    set_target_properties(${NAME}_fmi3 PROPERTIES PREFIX "" OUTPUT_NAME ${NAME}
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmi3-binary)
+    add_executable(${NAME}_model_description3 ${SRC}/fmi3/model_description.c ${SRC}/fmu/arrays.c
+        ${DESCRIPTION_SOURCES} ${FMU_TABLE})
+    target_include_directories(${NAME}_model_description3 PRIVATE ${model_dirs} ${generated} ${COMMON_INCLUDES})
+    set(fmu3_sources ${model_sources} ${ATTITUDE_SOURCES} ${FMI3_LAYER_SOURCES})
+    file(GLOB fmi3_headers CONFIGURE_DEPENDS ${SRC}/fmi3/*.h)
+    set(fmu3_headers ${model_headers} ${common_headers} ${fmi3_headers} ${generated}/model_guid.h
+        ${FMI2_HEADERS_DIR}/fmi3Functions.h ${FMI2_HEADERS_DIR}/fmi3FunctionTypes.h
+        ${FMI2_HEADERS_DIR}/fmi3PlatformTypes.h)
+    list(REMOVE_ITEM fmu3_headers ${SRC}/fmi2/fmi2_layer.h)
+    set(staging3 ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmu3)
+    set(fmu3 ${FMU_OUTPUT_DIR}/fmi3/${NAME}.fmu)
+    add_custom_command(
+        OUTPUT ${fmu3}
+        COMMAND ${CMAKE_COMMAND} -E rm -rf ${staging3}
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${staging3}/binaries/${FMI3_PLATFORM} ${staging3}/sources
+                ${FMU_OUTPUT_DIR}/fmi3
+        COMMAND $<TARGET_FILE:${NAME}_model_description3> ${staging3}/modelDescription.xml
+        COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}_fmi3> ${staging3}/binaries/${FMI3_PLATFORM}/
+        COMMAND ${CMAKE_COMMAND} -E copy ${fmu3_sources} ${fmu3_headers} ${staging3}/sources/
+        COMMAND ${CMAKE_COMMAND} -E chdir ${staging3}
+                ${CMAKE_COMMAND} -E tar cf ${fmu3} --format=zip modelDescription.xml binaries sources
+        DEPENDS ${NAME}_fmi3 ${NAME}_model_description3 ${fmu3_sources} ${fmu3_headers}
+        COMMENT "Packing ${fmu3}"
+        VERBATIM)
+    add_custom_target(${NAME}_fmu3 ALL DEPENDS ${fmu3})
+    install(FILES ${fmu3} DESTINATION orchestration/_fmus/fmi3)
 endfunction()
 
 # the models' sources without their FMU's FMU_MODEL, shared by their FMUs and the loop

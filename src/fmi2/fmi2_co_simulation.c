@@ -1,53 +1,15 @@
 /* The FMI 2.0 functions of co-simulation: stepping, status and input and
  * output derivatives (not provided). */
-#include <math.h>
-#include <string.h>
-
 #include "fmi2_layer.h"
-
-/* Time points closer than this are the same communication point. */
-static double time_tolerance(double time)
-{
-    return 1e-10 * fmax(1.0, fabs(time));
-}
+#include "life_cycle.h"
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                       fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
 {
     (void)noSetFMUStatePriorToCurrentPoint;
     REQUIRE_STATE(FMI2_DO_STEP);
-    fmu_instance *instance = INSTANCE;
-    const double t = currentCommunicationPoint, h = communicationStepSize;
-    if (!isfinite(t) || fabs(t - instance->time) > time_tolerance(instance->time)) {
-        instance_log(instance, FMU_ERROR,
-                     "fmi2DoStep: currentCommunicationPoint = %.17g does not match the FMU time %.17g",
-                     t, instance->time);
-        return fmi2_status(instance_status(instance, FMU_ERROR));
-    }
-    if (!(isfinite(h) && h > 0.0)) {
-        instance_log(instance, FMU_ERROR, "fmi2DoStep: communicationStepSize = %g must be > 0", h);
-        return fmi2_status(instance_status(instance, FMU_ERROR));
-    }
-    if (instance->stop_time_defined && t + h > instance->stop_time + time_tolerance(instance->stop_time)) {
-        instance_log(instance, FMU_ERROR, "fmi2DoStep: a step to t = %.17g goes past stopTime = %.17g",
-                     t + h, instance->stop_time);
-        return fmi2_status(instance_status(instance, FMU_ERROR));
-    }
-    const size_t size = instance->model->info->data_size;
-    const double start = instance->time;
-    memcpy(instance->rollback, instance->data, size);
-    const fmu_status status = instance->model->do_step(instance->data, start, h, instance);
-    if (status >= FMU_DISCARD) {
-        memcpy(instance->data, instance->rollback, size);
-        instance_log(instance, status,
-                     "fmi2DoStep: step from t = %.17g refused; the FMU stays at t = %.17g", start, start);
-        if (status == FMU_DISCARD) instance->state = STATE_STEP_FAILED;
-        return fmi2_status(instance_status(instance, status));
-    }
-    /* outputs are computed when read, and refused there when not finite */
-    instance->time = t + h;
-    instance_touch(instance);
-    return fmi2_status(status);
+    return fmi2_status(life_cycle_do_step(INSTANCE, currentCommunicationPoint, communicationStepSize,
+                                          NAME_OF(FMI2_DO_STEP)));
 }
 
 fmi2Status fmi2CancelStep(fmi2Component c)

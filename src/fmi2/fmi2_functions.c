@@ -2,11 +2,11 @@
  * Each function runs only in the states FMI2_RULES allows; any other call
  * returns fmi2Error, logs "<function>: illegal call in state <state>" and
  * changes nothing. Every other fmi2Error moves the instance to the error state. */
-#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "fmi2_layer.h"
+#include "life_cycle.h"
 
 /* The logger takes a printf format: every '%' of the text is doubled. */
 static void escape_percent(const char *text, char *out, size_t size)
@@ -50,26 +50,8 @@ fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t nC
                                const fmi2String categories[])
 {
     REQUIRE_STATE(FMI2_SET_DEBUG_LOGGING);
-    if (nCategories > 0 && !categories) {
-        instance_log(INSTANCE, FMU_ERROR, "fmi2SetDebugLogging: categories[] is NULL");
-        return fmi2_status(instance_status(INSTANCE, FMU_ERROR));
-    }
-    fmi2Status status = fmi2OK;
-    unsigned enabled = nCategories == 0 ? (1u << LOG_CATEGORY_COUNT) - 1 : 0;
-    for (size_t i = 0; i < nCategories; i++) {
-        size_t k = 0;
-        while (k < LOG_CATEGORY_COUNT && !(categories[i] && !strcmp(categories[i], LOG_CATEGORY_NAMES[k]))) k++;
-        if (k == LOG_CATEGORY_COUNT) {
-            instance_log(INSTANCE, FMU_WARNING, "fmi2SetDebugLogging: unknown log category '%s'",
-                         categories[i] ? categories[i] : "(null)");
-            status = fmi2Warning;
-        } else {
-            enabled |= 1u << k;
-        }
-    }
-    INSTANCE->logging_on = loggingOn != fmi2False;
-    INSTANCE->debug_categories = enabled;
-    return status;
+    return fmi2_status(life_cycle_set_debug_logging(INSTANCE, loggingOn != fmi2False, nCategories, categories,
+                                                    NAME_OF(FMI2_SET_DEBUG_LOGGING)));
 }
 
 fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
@@ -120,16 +102,8 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     (void)toleranceDefined;
     (void)tolerance;
     REQUIRE_STATE(FMI2_SETUP_EXPERIMENT);
-    if (!isfinite(startTime) || (stopTimeDefined && !(isfinite(stopTime) && stopTime >= startTime))) {
-        instance_log(INSTANCE, FMU_ERROR,
-                     "fmi2SetupExperiment: startTime = %g, stopTime = %g: need finite times with stopTime >= startTime",
-                     startTime, stopTime);
-        return fmi2_status(instance_status(INSTANCE, FMU_ERROR));
-    }
-    INSTANCE->time = startTime;
-    INSTANCE->stop_time_defined = stopTimeDefined != fmi2False;
-    INSTANCE->stop_time = stopTime;
-    return fmi2OK;
+    return fmi2_status(life_cycle_setup_experiment(INSTANCE, startTime, stopTimeDefined != fmi2False, stopTime,
+                                                   NAME_OF(FMI2_SETUP_EXPERIMENT)));
 }
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
@@ -144,12 +118,7 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
     REQUIRE_STATE(FMI2_EXIT_INITIALIZATION_MODE);
-    instance_touch(INSTANCE);
-    const fmu_status status = instance_update_outputs(INSTANCE, "fmi2ExitInitializationMode");
-    if (status <= FMU_WARNING) {
-        INSTANCE->state = INSTANCE->interface == FMU_MODEL_EXCHANGE ? STATE_EVENT_MODE : STATE_STEP_COMPLETE;
-    }
-    return fmi2_status(status);
+    return fmi2_status(life_cycle_exit_initialization(INSTANCE, NAME_OF(FMI2_EXIT_INITIALIZATION_MODE)));
 }
 
 fmi2Status fmi2Terminate(fmi2Component c)

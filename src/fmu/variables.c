@@ -121,8 +121,8 @@ static bool value_acceptable(fmu_instance *instance, const fmu_variable *v, fmu_
     return true;
 }
 
-fmu_status variables_set(fmu_instance *instance, const unsigned vr[], size_t nvr, fmu_type type,
-                         const void *values, const char *function)
+fmu_status variables_check(fmu_instance *instance, const unsigned vr[], size_t nvr, fmu_type type,
+                           const void *values, const char *function)
 {
     if (!arguments_valid(instance, vr, nvr, values, function)) return instance_status(instance, FMU_ERROR);
     for (size_t i = 0; i < nvr; i++) {
@@ -131,6 +131,14 @@ fmu_status variables_set(fmu_instance *instance, const unsigned vr[], size_t nvr
             return instance_status(instance, FMU_ERROR);
         }
     }
+    return FMU_OK;
+}
+
+fmu_status variables_set(fmu_instance *instance, const unsigned vr[], size_t nvr, fmu_type type,
+                         const void *values, const char *function)
+{
+    const fmu_status checked = variables_check(instance, vr, nvr, type, values, function);
+    if (checked != FMU_OK) return checked;
     for (size_t i = 0; i < nvr; i++) {
         void *field = field_of(instance, &instance->model->info->variables[vr[i]]);
         switch (type) {

@@ -11,7 +11,12 @@
 fmu_status variables_get(fmu_instance *instance, const unsigned vr[], size_t nvr, fmu_type type, void *values,
                          const char *function);
 
-/* Stores values[i] in vr[i] after checking them all (state, causality, value). */
+/* FMU_OK when values[i] may be stored in vr[i], every i (state, causality,
+ * value); otherwise the refusal logged and FMU_ERROR. */
+fmu_status variables_check(fmu_instance *instance, const unsigned vr[], size_t nvr, fmu_type type,
+                           const void *values, const char *function);
+
+/* Stores values[i] in vr[i] after checking them all (variables_check). */
 fmu_status variables_set(fmu_instance *instance, const unsigned vr[], size_t nvr, fmu_type type,
                          const void *values, const char *function);
 
