@@ -15,6 +15,9 @@ INTEGER_ENUMERATIONS = "integer-enumerations"
 """The sub-folder of the flavour whose Enumerations are declared Integer (same binaries),
 for importers that cannot set Enumerations: libcosim, Ecos, INTO-CPS Maestro."""
 
+FMI3 = "fmi3"
+"""The sub-folder of the FMI 3.0 editions (same tables and model code, arrays for the vectors)."""
+
 PACKAGE_DIR = Path(__file__).resolve().parent
 
 
@@ -31,15 +34,18 @@ def fmu_folders():
     return [PACKAGE_DIR / "_fmus", PACKAGE_DIR.parent / "fmus"]
 
 
-def fmu_path(name, integer_enumerations=False):
+def fmu_path(name, integer_enumerations=False, fmi_version=2):
     """The path of the FMU `name`, one of FMUS; with integer_enumerations, of its flavour
-    whose Enumeration parameters are declared Integer.
+    whose Enumeration parameters are declared Integer; with fmi_version 3, of its FMI 3.0
+    edition.
 
     Raises FileNotFoundError naming the places searched and how to build the FMUs.
     """
     if name not in FMUS:
         raise ValueError(f"Unknown FMU {name!r}: expected one of {', '.join(FMUS)}.")
-    flavour = INTEGER_ENUMERATIONS if integer_enumerations else ""
+    if fmi_version not in (2, 3) or (fmi_version == 3 and integer_enumerations):
+        raise ValueError(f"No FMI {fmi_version} edition{' with Integer enumerations' if integer_enumerations else ''}.")
+    flavour = FMI3 if fmi_version == 3 else INTEGER_ENUMERATIONS if integer_enumerations else ""
     candidates = [folder / flavour / f"{name}.fmu" for folder in fmu_folders()]
     for path in candidates:
         if path.is_file():
