@@ -185,11 +185,12 @@ class Instance3:
         return max(statuses)
 
     def step(self, time, step):
-        """fmi3DoStep: (status, terminateSimulation, lastSuccessfulTime)."""
-        event, terminate, early, last = ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool(True), ctypes.c_double(-1)
+        """fmi3DoStep: (status, terminateSimulation, lastSuccessfulTime); eventHandlingNeeded
+        and earlyReturn, passed in true, must come back false from a step made."""
+        event, terminate, early, last = ctypes.c_bool(True), ctypes.c_bool(), ctypes.c_bool(True), ctypes.c_double(-1)
         status = self.dll.fmi3DoStep(self.c, time, step, True, ctypes.byref(event), ctypes.byref(terminate),
                                      ctypes.byref(early), ctypes.byref(last))
-        assert not event.value and not early.value
+        assert status == fmi3Error or not (event.value or early.value)
         return status, terminate.value, last.value
 
     def values(self, name, count=None, vr=None):
