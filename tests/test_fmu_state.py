@@ -330,7 +330,7 @@ def _serialization_sizes(model):
     for wrong in (len(blob) - 1, len(blob) + 1, 0):
         mark = fmu.mark()
         assert fmu.dll.fmi2SerializeFMUstate(fmu.c, good, buffer, wrong) == fmi2Error
-        assert any("size is not fmi2SerializedFMUstateSize" in t for t in fmu.errors_since(mark))
+        assert any("need a buffer of the serialized state size" in t for t in fmu.errors_since(mark))
     assert fmu.dll.fmi2SerializeFMUstate(fmu.c, good, None, len(blob)) == fmi2Error
     assert fmu.dll.fmi2SerializedFMUstateSize(fmu.c, good, None) == fmi2Error
     fmu.free()

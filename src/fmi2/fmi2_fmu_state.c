@@ -28,23 +28,13 @@ fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size)
 {
     REQUIRE_STATE(FMI2_SERIALIZED_FMU_STATE_SIZE);
-    if (!blob_owned(INSTANCE, FMUstate, "fmi2SerializedFMUstateSize")) return fmi2Error;
-    if (instance_null_argument(INSTANCE, size, "fmi2SerializedFMUstateSize", "size")) return fmi2Error;
-    *size = blob_size(INSTANCE);
-    return fmi2OK;
+    return outcome(blob_serialized_size(INSTANCE, FMUstate, size, "fmi2SerializedFMUstateSize"));
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[], size_t size)
 {
     REQUIRE_STATE(FMI2_SERIALIZE_FMU_STATE);
-    if (!blob_owned(INSTANCE, FMUstate, "fmi2SerializeFMUstate")) return fmi2Error;
-    if (!serializedState || size != blob_size(INSTANCE)) {
-        instance_log(INSTANCE, FMU_ERROR, "fmi2SerializeFMUstate: serializedState is NULL or size is not "
-                     "fmi2SerializedFMUstateSize");
-        return fmi2_status(instance_status(INSTANCE, FMU_ERROR));
-    }
-    blob_serialize(INSTANCE, FMUstate, serializedState);
-    return fmi2OK;
+    return outcome(blob_serialize(INSTANCE, FMUstate, serializedState, size, "fmi2SerializeFMUstate"));
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,

@@ -109,8 +109,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
     REQUIRE_STATE(FMI2_ENTER_INITIALIZATION_MODE);
-    INSTANCE->state = STATE_INITIALIZATION_MODE;
-    instance_touch(INSTANCE);
+    life_cycle_enter_initialization(INSTANCE);
     return fmi2OK;
 }
 
@@ -131,8 +130,7 @@ fmi2Status fmi2Terminate(fmi2Component c)
 fmi2Status fmi2Reset(fmi2Component c)
 {
     REQUIRE_STATE(FMI2_RESET);
-    instance_set_start_values(INSTANCE);
-    INSTANCE->state = STATE_INSTANTIATED;
+    life_cycle_reset(INSTANCE);
     return fmi2OK;
 }
 

@@ -19,28 +19,6 @@
 
 #include "description_xml.h"
 
-static void write_types(FILE *out, const fmu_model_info *info, bool integer_enumerations)
-{
-    if (integer_enumerations || info->n_enum_types == 0) return;
-    fputs("  <TypeDefinitions>\n", out);
-    for (size_t i = 0; i < info->n_enum_types; i++) {
-        const fmu_enum_type *e = info->enum_types[i];
-        fputs("    <SimpleType", out);
-        attribute(out, "name", e->name);
-        attribute(out, "description", e->description);
-        fputs(">\n      <Enumeration>\n", out);
-        for (size_t k = 0; k < e->n_items; k++) {
-            fputs("        <Item", out);
-            attribute(out, "name", e->items[k]);
-            fprintf(out, " value=\"%zu\"", k + 1);
-            attribute(out, "description", e->item_descriptions[k]);
-            fputs("/>\n", out);
-        }
-        fputs("      </Enumeration>\n    </SimpleType>\n", out);
-    }
-    fputs("  </TypeDefinitions>\n", out);
-}
-
 /* The description, with the items of an enumeration declared as an Integer. */
 static void write_description(FILE *out, const fmu_variable *v, bool integer_enumerations)
 {
@@ -178,7 +156,7 @@ static void write_model_description(FILE *out, const fmu_model_info *info, bool 
                     "canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\""
                     " maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\"", info, n_sources, sources);
     write_units(out, info);
-    write_types(out, info, integer_enumerations);
+    if (!integer_enumerations) write_enumeration_types(out, info, "SimpleType", "Enumeration");
     write_log_categories_and_experiment(out, info);
     fputs("  <ModelVariables>\n", out);
     for (size_t i = 0; i < info->n_variables; i++) write_variable(out, info, i, integer_enumerations);

@@ -29,27 +29,14 @@ fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t *size)
 {
     REQUIRE_STATE(FMI3_SERIALIZED_FMU_STATE_SIZE);
-    const char *function = NAME_OF(FMI3_SERIALIZED_FMU_STATE_SIZE);
-    if (!blob_owned(INSTANCE, FMUState, function) || instance_null_argument(INSTANCE, size, function, "size")) {
-        return fmi3Error;
-    }
-    *size = blob_size(INSTANCE);
-    return fmi3OK;
+    return outcome(blob_serialized_size(INSTANCE, FMUState, size, NAME_OF(FMI3_SERIALIZED_FMU_STATE_SIZE)));
 }
 
 fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[],
                                  size_t size)
 {
     REQUIRE_STATE(FMI3_SERIALIZE_FMU_STATE);
-    const char *function = NAME_OF(FMI3_SERIALIZE_FMU_STATE);
-    if (!blob_owned(INSTANCE, FMUState, function)) return fmi3Error;
-    if (!serializedState || size != blob_size(INSTANCE)) {
-        instance_log(INSTANCE, FMU_ERROR, "%s: serializedState is NULL or size is not fmi3SerializedFMUStateSize",
-                     function);
-        return fmi3_status(instance_status(INSTANCE, FMU_ERROR));
-    }
-    blob_serialize(INSTANCE, FMUState, serializedState);
-    return fmi3OK;
+    return outcome(blob_serialize(INSTANCE, FMUState, serializedState, size, NAME_OF(FMI3_SERIALIZE_FMU_STATE)));
 }
 
 fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,

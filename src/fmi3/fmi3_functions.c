@@ -119,8 +119,7 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean tolera
     const fmu_status status = life_cycle_setup_experiment(INSTANCE, startTime, stopTimeDefined, stopTime,
                                                           NAME_OF(FMI3_ENTER_INITIALIZATION_MODE));
     if (status != FMU_OK) return fmi3_status(status);
-    INSTANCE->state = STATE_INITIALIZATION_MODE;
-    instance_touch(INSTANCE);
+    life_cycle_enter_initialization(INSTANCE);
     return fmi3OK;
 }
 
@@ -147,8 +146,7 @@ fmi3Status fmi3Terminate(fmi3Instance instance)
 fmi3Status fmi3Reset(fmi3Instance instance)
 {
     REQUIRE_STATE(FMI3_RESET);
-    instance_set_start_values(INSTANCE);
-    INSTANCE->state = STATE_INSTANTIATED;
+    life_cycle_reset(INSTANCE);
     return fmi3OK;
 }
 

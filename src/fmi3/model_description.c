@@ -89,28 +89,6 @@ static bool check_arrays(const fmu_model_info *info)
     return ok;
 }
 
-static void write_types(FILE *out, const fmu_model_info *info)
-{
-    if (info->n_enum_types == 0) return;
-    fputs("  <TypeDefinitions>\n", out);
-    for (size_t i = 0; i < info->n_enum_types; i++) {
-        const fmu_enum_type *e = info->enum_types[i];
-        fputs("    <EnumerationType", out);
-        attribute(out, "name", e->name);
-        attribute(out, "description", e->description);
-        fputs(">\n", out);
-        for (size_t k = 0; k < e->n_items; k++) {
-            fputs("      <Item", out);
-            attribute(out, "name", e->items[k]);
-            fprintf(out, " value=\"%zu\"", k + 1);
-            attribute(out, "description", e->item_descriptions[k]);
-            fputs("/>\n", out);
-        }
-        fputs("    </EnumerationType>\n", out);
-    }
-    fputs("  </TypeDefinitions>\n", out);
-}
-
 static void write_start(FILE *out, const fmu_variable *elements, size_t length)
 {
     fputs(" start=\"", out);
@@ -236,7 +214,7 @@ static void write_model_description(FILE *out, const fmu_model_info *info)
                  " canReturnEarlyAfterIntermediateUpdate=\"false\" providesIntermediateUpdate=\"false\""
                  " maxOutputDerivativeOrder=\"0\"/>\n", common);
     write_units(out, info);
-    write_types(out, info);
+    write_enumeration_types(out, info, "EnumerationType", NULL);
     write_log_categories_and_experiment(out, info);
     fputs("  <ModelVariables>\n", out);
     for (size_t vr = 0; vr < info->n_variables; vr++) {

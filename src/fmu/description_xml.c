@@ -142,3 +142,28 @@ void write_log_categories_and_experiment(FILE *out, const fmu_model_info *info)
     fprintf(out, "  <DefaultExperiment startTime=\"0\" stopTime=\"%.17g\" stepSize=\"%.17g\"/>\n",
             info->default_stop_time, info->default_step_size);
 }
+
+void write_enumeration_types(FILE *out, const fmu_model_info *info, const char *element, const char *inner)
+{
+    if (info->n_enum_types == 0) return;
+    const char *item_indent = inner ? "        " : "      ";
+    fputs("  <TypeDefinitions>\n", out);
+    for (size_t i = 0; i < info->n_enum_types; i++) {
+        const fmu_enum_type *e = info->enum_types[i];
+        fprintf(out, "    <%s", element);
+        attribute(out, "name", e->name);
+        attribute(out, "description", e->description);
+        fputs(">\n", out);
+        if (inner) fprintf(out, "      <%s>\n", inner);
+        for (size_t k = 0; k < e->n_items; k++) {
+            fprintf(out, "%s<Item", item_indent);
+            attribute(out, "name", e->items[k]);
+            fprintf(out, " value=\"%zu\"", k + 1);
+            attribute(out, "description", e->item_descriptions[k]);
+            fputs("/>\n", out);
+        }
+        if (inner) fprintf(out, "      </%s>\n", inner);
+        fprintf(out, "    </%s>\n", element);
+    }
+    fputs("  </TypeDefinitions>\n", out);
+}

@@ -26,6 +26,10 @@ bool check_table(const fmu_model_info *info);
 /* <UnitDefinitions> of the units the table uses. */
 void write_units(FILE *out, const fmu_model_info *info);
 
+/* <TypeDefinitions> of the table's enumeration types (none: nothing), each an
+ * <element> holding its items, inside an <inner> element when inner is not NULL. */
+void write_enumeration_types(FILE *out, const fmu_model_info *info, const char *element, const char *inner);
+
 /* An input or a continuous state: a known of ModelStructure. */
 bool is_known(const fmu_variable *v);
 

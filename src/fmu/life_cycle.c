@@ -43,6 +43,18 @@ fmu_status life_cycle_setup_experiment(fmu_instance *instance, double start_time
     return FMU_OK;
 }
 
+void life_cycle_enter_initialization(fmu_instance *instance)
+{
+    instance->state = STATE_INITIALIZATION_MODE;
+    instance_touch(instance);
+}
+
+void life_cycle_reset(fmu_instance *instance)
+{
+    instance_set_start_values(instance);
+    instance->state = STATE_INSTANTIATED;
+}
+
 fmu_status life_cycle_exit_initialization(fmu_instance *instance, const char *function)
 {
     instance_touch(instance);

@@ -17,8 +17,14 @@ fmu_status life_cycle_set_debug_logging(fmu_instance *instance, bool logging_on,
 fmu_status life_cycle_setup_experiment(fmu_instance *instance, double start_time, bool stop_time_defined,
                                        double stop_time, const char *function);
 
+/* Into initializationMode, the outputs to be computed again. */
+void life_cycle_enter_initialization(fmu_instance *instance);
+
 /* The start, the outputs; then stepComplete (co-simulation) or eventMode (model exchange). */
 fmu_status life_cycle_exit_initialization(fmu_instance *instance, const char *function);
+
+/* Back to instantiated with the table's start values. */
+void life_cycle_reset(fmu_instance *instance);
 
 /* One communication step from `time` (the FMU's time) by `step`: the model's
  * do_step, the data restored when it discards or fails (the FMU then stays at

@@ -140,9 +140,26 @@ bool blob_free(fmu_instance *instance, void **slot, const char *function)
     return true;
 }
 
-void blob_serialize(const fmu_instance *instance, const void *state, void *bytes)
+bool blob_serialized_size(fmu_instance *instance, const void *state, size_t *size, const char *function)
 {
-    memcpy(bytes, state, blob_size(instance));
+    if (!blob_owned(instance, state, function) || instance_null_argument(instance, size, function, "size")) {
+        return false;
+    }
+    *size = blob_size(instance);
+    return true;
+}
+
+bool blob_serialize(fmu_instance *instance, const void *state, void *bytes, size_t size, const char *function)
+{
+    if (!blob_owned(instance, state, function)) return false;
+    if (!bytes || size != blob_size(instance)) {
+        instance_log(instance, FMU_ERROR, "%s: serializedState is %s and size = %zu: need a buffer of the serialized "
+                     "state size, %zu bytes", function, bytes ? "given" : "NULL", size, blob_size(instance));
+        instance_status(instance, FMU_ERROR);
+        return false;
+    }
+    memcpy(bytes, state, size);
+    return true;
 }
 
 /* The states an instance of this interface can be in with a saved state

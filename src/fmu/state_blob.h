@@ -22,8 +22,11 @@ bool blob_set(fmu_instance *instance, const void *state, const char *function);
 /* Frees *slot (NULL: nothing) and sets it to NULL. */
 bool blob_free(fmu_instance *instance, void **slot, const char *function);
 
-/* Copies the block `state` (owned, checked by the caller) into bytes[blob_size]. */
-void blob_serialize(const fmu_instance *instance, const void *state, void *bytes);
+/* *size = blob_size, when state is a live block of this instance. */
+bool blob_serialized_size(fmu_instance *instance, const void *state, size_t *size, const char *function);
+
+/* Copies the live block `state` into bytes[size], size being blob_size. */
+bool blob_serialize(fmu_instance *instance, const void *state, void *bytes, size_t size, const char *function);
 
 /* A block in *slot (as blob_get) from a serialized one, after checking it. */
 bool blob_deserialize(fmu_instance *instance, const void *bytes, size_t size, void **slot, const char *function);
