@@ -9,6 +9,7 @@ robustness tests: the raw status of every call and what it logged.
 
 Only the standard library is imported (the forked children of run_isolated stay light).
 """
+import atexit
 import ctypes
 import functools
 import math
@@ -93,7 +94,8 @@ def unpacked3(model):
     return folder
 
 
-def remove_extracted():
+@atexit.register
+def _remove_extracted():
     for folder in _EXTRACTED:
         shutil.rmtree(folder, ignore_errors=True)
 

@@ -4,6 +4,7 @@
 #
 #   fmu_cycles   memory / UB workload (valgrind, ASan+UBSan)
 #   fmu_me_cycles  the same for model exchange
+#   fmu3_cycles  the same for the FMI 3.0 editions, CS and ME
 #   fmu_threads  N instances in N threads against serial runs
 #   fuzz_state, fuzz_calls   libFuzzer targets (clang, -DATTITUDE_FUZZ=ON)
 #
@@ -29,6 +30,13 @@ target_link_libraries(fmu_cycles PRIVATE fmu_harness)
 
 add_executable(fmu_me_cycles fmu_me_cycles.c)
 target_link_libraries(fmu_me_cycles PRIVATE fmu_harness)
+
+# the FMI 3.0 editions' workload (fmi3Functions.h only, no loader)
+add_executable(fmu3_cycles fmu3_cycles.c)
+target_include_directories(fmu3_cycles PRIVATE ${FMI2_HEADERS_DIR})
+target_compile_options(fmu3_cycles PRIVATE -Wno-strict-prototypes)
+target_link_libraries(fmu3_cycles PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(fmu3_cycles SpacecraftPlant_fmu3 AttitudeController_fmu3 AttitudeLoop_fmu3)
 
 add_executable(fmu_threads fmu_threads.c)
 target_link_libraries(fmu_threads PRIVATE fmu_harness Threads::Threads)
