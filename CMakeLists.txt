@@ -172,6 +172,11 @@ function(add_fmu NAME)
         ${FMI2_HEADERS_DIR}/fmi3Functions.h ${FMI2_HEADERS_DIR}/fmi3FunctionTypes.h
         ${FMI2_HEADERS_DIR}/fmi3PlatformTypes.h)
     list(REMOVE_ITEM fmu3_headers ${SRC}/fmi2/fmi2_layer.h)
+    set(source3_names "")
+    foreach(file ${fmu3_sources})
+        get_filename_component(file_name ${file} NAME)
+        list(APPEND source3_names ${file_name})
+    endforeach()
     set(staging3 ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmu3)
     set(fmu3 ${FMU_OUTPUT_DIR}/fmi3/${NAME}.fmu)
     add_custom_command(
@@ -180,6 +185,7 @@ function(add_fmu NAME)
         COMMAND ${CMAKE_COMMAND} -E make_directory ${staging3}/binaries/${FMI3_PLATFORM} ${staging3}/sources
                 ${FMU_OUTPUT_DIR}/fmi3
         COMMAND $<TARGET_FILE:${NAME}_model_description3> ${staging3}/modelDescription.xml
+                ${staging3}/sources/buildDescription.xml ${source3_names}
         COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}_fmi3> ${staging3}/binaries/${FMI3_PLATFORM}/
         COMMAND ${CMAKE_COMMAND} -E copy ${fmu3_sources} ${fmu3_headers} ${staging3}/sources/
         COMMAND ${CMAKE_COMMAND} -E chdir ${staging3}

@@ -6,9 +6,12 @@ src/fmi3/ on the core of src/fmu/), so their results must agree to 1e-12 rad: pe
 shipped scenario, the closed loop AttitudeLoop with the scenario's parameters, CS at
 the scenario's step and ME under CVode (recorded every recordInterval-th step); the plant and the controller on their own at
 their default parameters. The 3.0 run gets the same start values, the table's
-scalars NAME[i] gathered into the 3.0 arrays NAME.
+scalars NAME[i] gathered into the 3.0 arrays NAME. The sources compile from
+sources/buildDescription.xml alone into a binary that gives the same results.
 """
 import re
+import shutil
+import subprocess
 
 import fmpy
 import numpy as np
@@ -113,3 +116,28 @@ def test_the_loop_gives_the_same_results_in_both_editions_on_every_scenario(loop
     result2, result3 = run_both("AttitudeLoop", interface, loop_parameters(loop_model, scenario), **options)
     largest, compared = largest_difference(result2, result3)
     assert compared > 0 and largest <= TOLERANCE, f"{scenario_name} {interface}: {largest:.3g}"
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_the_sources_compile_from_the_build_description_alone_into_the_same_fmu(name, tmp_path):
+    """sources/buildDescription.xml's source files, include directories and libraries
+    make a binary that, in place of the shipped one, gives the shipped one's results."""
+    compiler = shutil.which("cc")
+    if compiler is None:
+        pytest.skip("no C compiler")
+    path = str(fmu_path(name, fmi_version=3))
+    folder = tmp_path / "fmu"
+    fmpy.extract(path, unzipdir=str(folder))
+    [configuration] = fmpy.read_model_description(path).buildConfigurations
+    assert configuration.modelIdentifier == name
+    sources = folder / "sources"
+    files = [str(sources / f) for s in configuration.sourceFileSets for f in s.sourceFiles]
+    includes = [f"-I{sources / d}" for s in configuration.sourceFileSets for d in s.includeDirectories]
+    binary = folder / "binaries" / "x86_64-linux" / f"{name}.so"
+    subprocess.run([compiler, "-shared", "-fPIC", "-std=gnu11", "-O2", "-fvisibility=hidden", f"-I{sources}",
+                    *includes, *files, "-lm", "-o", str(binary)], check=True)
+    options = dict(stop_time=2.0, output_interval=0.1)
+    shipped = fmpy.simulate_fmu(path, **options)
+    rebuilt = fmpy.simulate_fmu(str(folder), **options)
+    for field in shipped.dtype.names:
+        assert np.allclose(rebuilt[field], shipped[field], rtol=0, atol=1e-12), field

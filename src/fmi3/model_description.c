@@ -2,8 +2,9 @@
  * model's variable table, the same table as the FMI 2.0 description and the
  * get/set dispatch of both editions.
  *
- *   model_description3 OUTPUT.xml
+ *   model_description3 MODEL_DESCRIPTION.xml BUILD_DESCRIPTION.xml SOURCE_FILE...
  *
+ * and the FMU's sources/buildDescription.xml listing SOURCE_FILE....
  * The table's consecutive entries NAME[i] (NAME[i,j]) become one array
  * variable NAME with its <Dimension>s (arrays.h), value reference the index
  * of its first entry; after them come time and the event indicators
@@ -227,18 +228,46 @@ static void write_model_description(FILE *out, const fmu_model_info *info)
     fputs("</fmiModelDescription>\n", out);
 }
 
+/* sources/buildDescription.xml: the C sources (all in sources/) and the math library. */
+static void write_build_description(FILE *out, const fmu_model_info *info, int n_sources, char **sources)
+{
+    fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiBuildDescription fmiVersion=\"3.0\">\n"
+          "  <BuildConfiguration", out);
+    attribute(out, "modelIdentifier", info->model_identifier);
+    fputs(" description=\"every source file compiled together, sources/ on the include path\">\n"
+          "    <SourceFileSet language=\"C11\">\n", out);
+    for (int i = 0; i < n_sources; i++) {
+        fputs("      <SourceFile", out);
+        attribute(out, "name", sources[i]);
+        fputs("/>\n", out);
+    }
+    fputs("    </SourceFileSet>\n    <Library name=\"m\" external=\"true\" description=\"the C math library\"/>\n"
+          "  </BuildConfiguration>\n</fmiBuildDescription>\n", out);
+}
+
+static bool write_file(const char *path, const fmu_model_info *info, int n_sources, char **sources, bool build)
+{
+    FILE *out = fopen(path, "w");
+    if (!out) {
+        perror(path);
+        return false;
+    }
+    if (build) {
+        write_build_description(out, info, n_sources, sources);
+    } else {
+        write_model_description(out, info);
+    }
+    return fclose(out) == 0;
+}
+
 int main(int argc, char **argv)
 {
-    if (argc != 2) {
-        fprintf(stderr, "usage: %s OUTPUT.xml\n", argv[0]);
+    if (argc < 3) {
+        fprintf(stderr, "usage: %s MODEL_DESCRIPTION.xml BUILD_DESCRIPTION.xml [SOURCE_FILE...]\n", argv[0]);
         return 2;
     }
     if (!check_table(&FMU_MODEL_INFO) || !check_arrays(&FMU_MODEL_INFO)) return 1;
-    FILE *out = fopen(argv[1], "w");
-    if (!out) {
-        perror(argv[1]);
-        return 1;
-    }
-    write_model_description(out, &FMU_MODEL_INFO);
-    return fclose(out) == 0 ? 0 : 1;
+    const bool written = write_file(argv[1], &FMU_MODEL_INFO, 0, NULL, false) &&
+                         write_file(argv[2], &FMU_MODEL_INFO, argc - 3, argv + 3, true);
+    return written ? 0 : 1;
 }
