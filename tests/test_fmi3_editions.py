@@ -21,10 +21,10 @@ from fmpy.validation import validate_fmu
 from orchestration import load_scenario
 from orchestration.fmus import FMUS, fmu_path
 from orchestration.master import Model
+from orchestration.scenario import scenario_names
 from test_attitude_loop import loop_parameters
 
-SCENARIOS = sorted(p.name for p in (fmu_path("AttitudeLoop").parents[1] / "orchestration" / "scenarios").iterdir()
-                   if (p / "SystemStructure.ssd").is_file())
+SCENARIOS = scenario_names()
 TOLERANCE = 1e-12
 INTERFACES = ("CoSimulation", "ModelExchange")
 
