@@ -4,7 +4,7 @@
  * (fmu_model): start, outputs and a step for co-simulation; the derivatives,
  * event indicators and event update of its continuous states for model
  * exchange. It never includes the FMI headers: the layer owns the FMI API
- * (src/fmi2/ for FMI 2.0 on the standard-neutral core of src/fmu/), the state
+ * (src/fmi2/, src/fmi3/ for FMI 2.0, 3.0 on the standard-neutral core src/fmu/), the state
  * machine, logging, time, FMU state and the get/set dispatch, and the XML
  * generator writes modelDescription.xml from the same table. */
 #ifndef FMU_MODEL_H
@@ -141,8 +141,10 @@ extern const fmu_model FMU_MODEL;
       .offset = offsetof(FMU_DATA, FIELD), .start = START, .enum_type = &(ENUM_TYPE), \
       .description = DESC }
 
-/* Arrays become structured scalars NAME[i] (and NAME[i,j]); ENTRY is one of the
- * macros above, called as ENTRY(NAME[i], FIELD[i-1], START_i, ...). */
+/* Arrays become structured scalars NAME[i] (and NAME[i,j]), one after the other
+ * in row-major order: FMI 2.0 declares each, FMI 3.0 gathers them into one array
+ * variable NAME (arrays.h). ENTRY is one of the macros above, called as
+ * ENTRY(NAME[i], FIELD[i-1], START_i, ...). */
 #define FMU_VECTOR3(ENTRY, NAME, FIELD, S1, S2, S3, ...) \
     ENTRY(NAME "[1]", FIELD[0], S1, __VA_ARGS__), \
     ENTRY(NAME "[2]", FIELD[1], S2, __VA_ARGS__), \

@@ -1,7 +1,7 @@
 /* One FMU instance as the generic layer sees it, in no FMI edition's terms:
  * the interface it was made for, its state-machine state, time, logging, the
  * model's plain data and where the table puts its continuous states. Each
- * edition (src/fmi2/, later src/fmi3/) maps its API onto these functions and
+ * edition (src/fmi2/, src/fmi3/) maps its API onto these functions and
  * gives the allowed states of each of its functions as data (fmu_call_rule).
  * No global state: instances are independent. */
 #ifndef INSTANCE_H
