@@ -78,6 +78,16 @@ target_compile_options(fmi3_layer PRIVATE -Wno-strict-prototypes)
 set(DESCRIPTION_SOURCES ${SRC}/fmu/description_xml.c ${SRC}/fmu/units.c ${SRC}/fmu/log_categories.c
     ${SRC}/spacecraft/enumerations.c)
 
+# file_names(OUT <file>...): the names of the files, without their folders
+function(file_names OUT)
+    set(names "")
+    foreach(file ${ARGN})
+        get_filename_component(name ${file} NAME)
+        list(APPEND names ${name})
+    endforeach()
+    set(${OUT} ${names} PARENT_SCOPE)
+endfunction()
+
 # add_fmu(NAME TABLE <file> SOURCES <file>...): the FMU NAME from the model
 # sources SOURCES and TABLE, the source of the variable table FMU_MODEL_INFO
 # (the only model source the modelDescription.xml generator links). The
@@ -124,11 +134,7 @@ function(add_fmu NAME)
     set(fmu_headers ${model_headers} ${common_headers} ${generated}/model_guid.h
         ${FMI2_HEADERS_DIR}/fmi2Functions.h ${FMI2_HEADERS_DIR}/fmi2FunctionTypes.h
         ${FMI2_HEADERS_DIR}/fmi2TypesPlatform.h)
-    set(source_names "")
-    foreach(file ${fmu_sources})
-        get_filename_component(file_name ${file} NAME)
-        list(APPEND source_names ${file_name})
-    endforeach()
+    file_names(source_names ${fmu_sources})
 
     # the FMU, and its flavour with Enumerations declared Integer (same binary)
     set(staging ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmu)
@@ -172,11 +178,7 @@ function(add_fmu NAME)
         ${FMI2_HEADERS_DIR}/fmi3Functions.h ${FMI2_HEADERS_DIR}/fmi3FunctionTypes.h
         ${FMI2_HEADERS_DIR}/fmi3PlatformTypes.h)
     list(REMOVE_ITEM fmu3_headers ${SRC}/fmi2/fmi2_layer.h)
-    set(source3_names "")
-    foreach(file ${fmu3_sources})
-        get_filename_component(file_name ${file} NAME)
-        list(APPEND source3_names ${file_name})
-    endforeach()
+    file_names(source3_names ${fmu3_sources})
     set(staging3 ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmu3)
     set(fmu3 ${FMU_OUTPUT_DIR}/fmi3/${NAME}.fmu)
     add_custom_command(

@@ -127,6 +127,12 @@ def test_a_longer_communication_step_keeps_the_result_at_the_common_times(loop_m
                               reference) > 1e-6
 
 
+# fmpy's logger proxy forwards the messages of every later FMU of the process to the last
+# logger registered with it (addLoggerProxy): the loggers registered here must outlive
+# their test, or the next FMU that logs calls a freed callback.
+_REGISTERED_LOGGERS = []
+
+
 class Messages:
     """fmpy callbacks whose logger keeps (status, message) of each call."""
 
@@ -140,6 +146,7 @@ class Messages:
         self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(fmpy.calloc)
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(fmpy.free)
         addLoggerProxy(byref(self.callbacks))
+        _REGISTERED_LOGGERS.append(self._logger)
 
 
 def test_a_discard_of_the_controller_is_the_loop_fmus_discard(loop_model):

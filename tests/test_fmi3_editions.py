@@ -72,6 +72,12 @@ def largest_difference(result2, result3):
     return largest, compared
 
 
+def quiet_logger(environment, instance, status, category, message):
+    """The 2.0 runs' logger, alive for the whole process: fmpy's logger proxy forwards every
+    later FMU's messages to the last logger registered with it (fmpy.logging.addLoggerProxy),
+    so a logger freed after its test would be called by the next run."""
+
+
 def run_both(name, interface, start_values, stop_time, **options):
     """fmpy.simulate_fmu of both editions. When a co-simulation step is discarded
     (fmi2Terminated), the 2.0 run ends early and the 3.0 run goes to the same time:
@@ -79,7 +85,8 @@ def run_both(name, interface, start_values, stop_time, **options):
     (test_a_singular_attitude_ends_the_3_0_run_natively checks that step). Model
     exchange runs to the same stop time (CVode's largest step is a fraction of it)."""
     path2, path3 = (str(fmu_path(name, fmi_version=version)) for version in (2, 3))
-    result2 = fmpy.simulate_fmu(path2, fmi_type=interface, start_values=start_values, stop_time=stop_time, **options)
+    result2 = fmpy.simulate_fmu(path2, fmi_type=interface, start_values=start_values, stop_time=stop_time,
+                                logger=quiet_logger, **options)
     stop3 = stop_time
     if interface == "CoSimulation" and result2["time"][-1] < stop_time:
         assert result2["time"][-1] == result2["time"][-2]
