@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.20)
 project(attitude_fmu VERSION 0.1.0 LANGUAGES C)
 
-# The FMI 2.0 headers come from fmpy's c-code folder, or from FMI2_HEADERS_DIR. fmpy is
-# looked for in the project's .venv (made by scripts/setup.sh) when there is one, else in
+# The FMI 2.0 and 3.0 headers come from fmpy's c-code folder, or from FMI2_HEADERS_DIR. fmpy
+# is looked for in the project's .venv (made by scripts/setup.sh) when there is one, else in
 # the Python found on PATH; -DPython3_EXECUTABLE=... names another interpreter.
 set(FMI2_HEADERS_DIR "" CACHE PATH "folder holding fmi2Functions.h (default: fmpy's c-code)")
 set(FMU_OUTPUT_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fmus" CACHE PATH "where the built .fmu files are written")
@@ -29,8 +29,8 @@ if(NOT FMI2_HEADERS_DIR)
                             "-DFMI2_HEADERS_DIR=<folder with fmi2Functions.h>")
     endif()
 endif()
-if(NOT EXISTS "${FMI2_HEADERS_DIR}/fmi2Functions.h")
-    message(FATAL_ERROR "no fmi2Functions.h in FMI2_HEADERS_DIR = ${FMI2_HEADERS_DIR}")
+if(NOT EXISTS "${FMI2_HEADERS_DIR}/fmi2Functions.h" OR NOT EXISTS "${FMI2_HEADERS_DIR}/fmi3Functions.h")
+    message(FATAL_ERROR "no fmi2Functions.h and fmi3Functions.h in FMI2_HEADERS_DIR = ${FMI2_HEADERS_DIR}")
 endif()
 # the FMUs' icons are drawn with matplotlib (scripts/draw_icon.py)
 if(NOT ATTITUDE_FMU_BINARIES_ONLY)
@@ -55,22 +55,31 @@ if(ATTITUDE_SANITIZE)
     add_link_options(-fsanitize=address,undefined)
 endif()
 
+# the binaries/ folder of each edition: FMI 2.0's platform names, FMI 3.0's platform tuples
 if(APPLE)
     set(FMI_PLATFORM darwin64)
+    set(FMI3_PLATFORM x86_64-darwin)
 elseif(WIN32)
     set(FMI_PLATFORM win64)
+    set(FMI3_PLATFORM x86_64-windows)
 else()
     set(FMI_PLATFORM linux64)
+    set(FMI3_PLATFORM ${CMAKE_SYSTEM_PROCESSOR}-linux)
 endif()
 
 set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 file(GLOB ATTITUDE_SOURCES CONFIGURE_DEPENDS ${SRC}/attitude/*.c ${SRC}/spacecraft/*.c)
-# the standard-neutral core (src/fmu) and the FMI 2.0 entry points on it (src/fmi2)
-set(FMI2_LAYER_SOURCES
-    ${SRC}/fmu/continuous_states.c ${SRC}/fmu/instance.c ${SRC}/fmu/log_categories.c ${SRC}/fmu/state_blob.c
-    ${SRC}/fmu/rates.c ${SRC}/fmu/variables.c
+# the standard-neutral core (src/fmu) and the FMI 2.0 and 3.0 entry points on it (src/fmi2, src/fmi3)
+set(CORE_SOURCES
+    ${SRC}/fmu/arrays.c ${SRC}/fmu/continuous_states.c ${SRC}/fmu/instance.c ${SRC}/fmu/life_cycle.c
+    ${SRC}/fmu/log_categories.c ${SRC}/fmu/rates.c ${SRC}/fmu/state_blob.c ${SRC}/fmu/variables.c)
+set(FMI2_LAYER_SOURCES ${CORE_SOURCES}
     ${SRC}/fmi2/fmi2_call_rules.c ${SRC}/fmi2/fmi2_co_simulation.c ${SRC}/fmi2/fmi2_fmu_state.c
     ${SRC}/fmi2/fmi2_functions.c ${SRC}/fmi2/fmi2_model_exchange.c ${SRC}/fmi2/fmi2_variables.c)
+set(FMI3_LAYER_SOURCES ${CORE_SOURCES}
+    ${SRC}/fmi3/fmi3_call_rules.c ${SRC}/fmi3/fmi3_clocks.c ${SRC}/fmi3/fmi3_co_simulation.c
+    ${SRC}/fmi3/fmi3_fmu_state.c ${SRC}/fmi3/fmi3_functions.c ${SRC}/fmi3/fmi3_model_exchange.c
+    ${SRC}/fmi3/fmi3_variables.c)
 set(COMMON_INCLUDES ${SRC}/fmu ${SRC}/attitude ${SRC}/spacecraft)
 
 # The attitude math and the parts both models share.
@@ -78,9 +87,26 @@ add_library(attitude STATIC ${ATTITUDE_SOURCES})
 target_include_directories(attitude PUBLIC ${COMMON_INCLUDES})
 target_link_libraries(attitude PUBLIC m)
 
-# The generic FMI 2.0 layer (co-simulation and model exchange), linked into every FMU.
+# The generic FMI 2.0 and 3.0 layers (co-simulation and model exchange), one linked into each FMU.
 add_library(fmi2_layer OBJECT ${FMI2_LAYER_SOURCES})
 target_include_directories(fmi2_layer PUBLIC ${SRC}/fmu ${SRC}/fmi2 ${FMI2_HEADERS_DIR})
+add_library(fmi3_layer OBJECT ${FMI3_LAYER_SOURCES})
+target_include_directories(fmi3_layer PUBLIC ${SRC}/fmu ${SRC}/fmi3 ${FMI2_HEADERS_DIR})
+# fmi3FunctionTypes.h declares the preemption callbacks without a parameter list
+target_compile_options(fmi3_layer PRIVATE -Wno-strict-prototypes)
+# the modelDescription.xml parts both editions' generators share
+set(DESCRIPTION_SOURCES ${SRC}/fmu/description_xml.c ${SRC}/fmu/xml_text.c ${SRC}/fmu/units.c
+    ${SRC}/fmu/log_categories.c ${SRC}/spacecraft/enumerations.c)
+
+# file_names(OUT <file>...): the names of the files, without their folders
+function(file_names OUT)
+    set(names "")
+    foreach(file ${ARGN})
+        get_filename_component(name ${file} NAME)
+        list(APPEND names ${name})
+    endforeach()
+    set(${OUT} ${names} PARENT_SCOPE)
+endfunction()
 
 # add_fmu(NAME TABLE <file> SOURCES <file>... DOCUMENTATION <file>...): the FMU
 # NAME from the model sources SOURCES and TABLE, the source of the variable table
@@ -121,9 +147,7 @@ function(add_fmu NAME)
         return()
     endif()
 
-    add_executable(${NAME}_model_description
-        ${SRC}/fmi2/model_description.c ${SRC}/fmu/units.c ${SRC}/fmu/log_categories.c ${SRC}/fmu/xml_text.c
-        ${FMU_TABLE} ${SRC}/spacecraft/enumerations.c)
+    add_executable(${NAME}_model_description ${SRC}/fmi2/model_description.c ${DESCRIPTION_SOURCES} ${FMU_TABLE})
     target_include_directories(${NAME}_model_description PRIVATE ${model_dirs} ${generated} ${COMMON_INCLUDES})
     add_executable(${NAME}_model_documentation
         ${SRC}/fmu/model_documentation.c ${SRC}/fmu/units.c ${SRC}/fmu/xml_text.c
@@ -135,15 +159,11 @@ function(add_fmu NAME)
     set(fmu_sources ${model_sources} ${ATTITUDE_SOURCES} ${FMI2_LAYER_SOURCES})
     file(GLOB common_headers CONFIGURE_DEPENDS ${SRC}/fmu/*.h ${SRC}/fmi2/*.h ${SRC}/attitude/*.h
          ${SRC}/spacecraft/*.h)
-    list(REMOVE_ITEM common_headers ${SRC}/fmu/units.h ${SRC}/fmu/xml_text.h)
+    list(REMOVE_ITEM common_headers ${SRC}/fmu/units.h ${SRC}/fmu/xml_text.h ${SRC}/fmu/description_xml.h)
     set(fmu_headers ${model_headers} ${common_headers} ${generated}/model_guid.h
         ${FMI2_HEADERS_DIR}/fmi2Functions.h ${FMI2_HEADERS_DIR}/fmi2FunctionTypes.h
         ${FMI2_HEADERS_DIR}/fmi2TypesPlatform.h)
-    set(source_names "")
-    foreach(file ${fmu_sources})
-        get_filename_component(file_name ${file} NAME)
-        list(APPEND source_names ${file_name})
-    endforeach()
+    file_names(source_names ${fmu_sources})
 
     # the FMU, and its flavour with Enumerations declared Integer (same binary)
     set(staging ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmu)
@@ -193,6 +213,41 @@ function(add_fmu NAME)
     endif()
     install(FILES ${fmu} DESTINATION orchestration/_fmus)
     install(FILES ${fmu_integer} DESTINATION orchestration/_fmus/integer-enumerations)
+
+    # the FMI 3.0 edition: the same model sources and table on the FMI 3.0 layer
+    add_library(${NAME}_fmi3 SHARED ${model_sources} $<TARGET_OBJECTS:fmi3_layer>)
+    target_include_directories(${NAME}_fmi3 PRIVATE ${model_dirs} ${generated} ${FMI2_HEADERS_DIR})
+    target_link_libraries(${NAME}_fmi3 PRIVATE attitude)
+    set_target_properties(${NAME}_fmi3 PROPERTIES PREFIX "" OUTPUT_NAME ${NAME}
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmi3-binary)
+    add_executable(${NAME}_model_description3 ${SRC}/fmi3/model_description.c ${SRC}/fmu/arrays.c
+        ${DESCRIPTION_SOURCES} ${FMU_TABLE})
+    target_include_directories(${NAME}_model_description3 PRIVATE ${model_dirs} ${generated} ${COMMON_INCLUDES})
+    set(fmu3_sources ${model_sources} ${ATTITUDE_SOURCES} ${FMI3_LAYER_SOURCES})
+    file(GLOB fmi3_headers CONFIGURE_DEPENDS ${SRC}/fmi3/*.h)
+    set(fmu3_headers ${model_headers} ${common_headers} ${fmi3_headers} ${generated}/model_guid.h
+        ${FMI2_HEADERS_DIR}/fmi3Functions.h ${FMI2_HEADERS_DIR}/fmi3FunctionTypes.h
+        ${FMI2_HEADERS_DIR}/fmi3PlatformTypes.h)
+    list(REMOVE_ITEM fmu3_headers ${SRC}/fmi2/fmi2_layer.h)
+    file_names(source3_names ${fmu3_sources})
+    set(staging3 ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmu3)
+    set(fmu3 ${FMU_OUTPUT_DIR}/fmi3/${NAME}.fmu)
+    add_custom_command(
+        OUTPUT ${fmu3}
+        COMMAND ${CMAKE_COMMAND} -E rm -rf ${staging3}
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${staging3}/binaries/${FMI3_PLATFORM} ${staging3}/sources
+                ${FMU_OUTPUT_DIR}/fmi3
+        COMMAND $<TARGET_FILE:${NAME}_model_description3> ${staging3}/modelDescription.xml
+                ${staging3}/sources/buildDescription.xml ${source3_names}
+        COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}_fmi3> ${staging3}/binaries/${FMI3_PLATFORM}/
+        COMMAND ${CMAKE_COMMAND} -E copy ${fmu3_sources} ${fmu3_headers} ${staging3}/sources/
+        COMMAND ${CMAKE_COMMAND} -E chdir ${staging3}
+                ${CMAKE_COMMAND} -E tar cf ${fmu3} --format=zip modelDescription.xml binaries sources
+        DEPENDS ${NAME}_fmi3 ${NAME}_model_description3 ${fmu3_sources} ${fmu3_headers}
+        COMMENT "Packing ${fmu3}"
+        VERBATIM)
+    add_custom_target(${NAME}_fmu3 ALL DEPENDS ${fmu3})
+    install(FILES ${fmu3} DESTINATION orchestration/_fmus/fmi3)
 endfunction()
 
 set(ATTITUDE_FMU_NAMES SpacecraftPlant AttitudeController AttitudeLoop)

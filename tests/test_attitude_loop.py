@@ -146,6 +146,12 @@ def test_every_connected_input_is_the_output_it_comes_from_at_every_point(loop_m
         assert np.count_nonzero(np.diff(result[name])) >= 190, name
 
 
+# fmpy's logger proxy forwards the messages of every later FMU of the process to the last
+# logger registered with it (addLoggerProxy): the loggers registered here must outlive
+# their test, or the next FMU that logs calls a freed callback.
+_REGISTERED_LOGGERS = []
+
+
 class Messages:
     """fmpy callbacks whose logger keeps (status, message) of each call."""
 
@@ -159,6 +165,7 @@ class Messages:
         self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(fmpy.calloc)
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(fmpy.free)
         addLoggerProxy(byref(self.callbacks))
+        _REGISTERED_LOGGERS.append(self._logger)
 
 
 def test_a_discard_of_the_controller_is_the_loop_fmus_discard(loop_model):

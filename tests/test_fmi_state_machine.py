@@ -105,9 +105,11 @@ VARIANT_REFUSED_BY_VARIABLE = {
 # state machine and refused with fmi2Error ("not supported"), which puts the
 # instance in the error state.
 NOT_SUPPORTED = {"fmi2GetDirectionalDerivative"}
-# The controller interpolates no input (canInterpolateInputs = false): its input
-# Phi[1] has no derivative to set, which is refused likewise.
-NO_DERIVATIVE = {("AttitudeController", "fmi2SetRealInputDerivatives"): "Phi[1] (value reference"}
+# The controller and the loop interpolate no input (canInterpolateInputs = false):
+# the variable the row sets (the controller's input Phi[1], the loop's plant.Phi[1],
+# it has no inputs) has no derivative to set, which is refused likewise.
+NO_DERIVATIVE = {("AttitudeController", "fmi2SetRealInputDerivatives"): "Phi[1] (value reference",
+                 **{(loop, "fmi2SetRealInputDerivatives"): "plant.Phi[1] (value reference" for loop in LOOPS}}
 
 # Where an allowed call takes the instance (otherwise it stays).
 TRANSITIONS = {

@@ -99,7 +99,8 @@ def test_gimbal_lock_ends_at_the_gamma_limit_with_a_message(loop_model):
     # the controller's angle law meets its limit (the plant integrates the quaternion)
     ending = [m for m in messages if m.endswith("the run ends")]
     assert len(ending) == 1 and "gamma" in ending[0] and "gammaMax" in ending[0], messages
-    assert float(re.search(r"at t = ([0-9.]+) s", ending[0]).group(1)) == pytest.approx(end, abs=1e-12)
+    # the message prints the time with 6 significant digits (%.6g)
+    assert float(re.search(r"at t = ([0-9.]+) s", ending[0]).group(1)) == pytest.approx(end, rel=5e-6)
 
 
 # ---------------------------------------------------------------- the plant alone

@@ -63,8 +63,11 @@ bool dopri5_advance(rk4_rhs rhs, const void *context, int size, double *time, do
             ++*rejected;
             continue;
         }
-        /* the usual controller: 0.9 (1 / error)^(1/5), growth between 1/5 and 5 */
-        const double factor = fmin(5.0, fmax(0.2, 0.9 * pow(fmax(error, 1e-10), -0.2)));
+        /* the usual controller: 0.9 (1 / error)^(1/5), growth between 1/5 and 5; the
+         * power as expm1 and log1p, whose symbols glibc has not versioned anew (pow,
+         * exp and log have 2.29 versions: tests/test_platforms.py keeps 2.17) */
+        const double factor =
+            fmin(5.0, fmax(0.2, 0.9 * (1.0 + expm1(-0.2 * log1p(fmax(error, 1e-10) - 1.0)))));
         if (error <= 1.0) {
             for (int i = 0; i < size; i++) x[i] = x_new[i];
             *time = last ? end_time : *time + h;

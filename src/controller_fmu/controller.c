@@ -181,7 +181,7 @@ static double motion_time_scale(const controller_data *d)
     const double rate = sqrt(vec3_dot(d->omega, d->omega));
     if (rate * scale > 1.0) scale = 1.0 / rate;
     for (int i = 0; i < 3; i++) {
-        if (d->program && d->phi_amplitude[i] != 0.0) scale = fmin(scale, d->phi_period[i] / (2.0 * M_PI));
+        if (d->program && d->phi_amplitude[i] != 0.0) scale = fmin(scale, d->phi_period[i] / (2.0 * PI));
     }
     return scale;
 }
@@ -195,13 +195,13 @@ static void modelled_motion(const controller_data *d, const attitude_parameteriz
 {
     double s_omega0[3], gyroscopic[3], torque[3];
     set->dcm(p, s);
-    mat3_mul_vec(s, d->orbit.omega0, s_omega0);
+    mat3_mul_vec(mat3_const(s), d->orbit.omega0, s_omega0);
     for (int i = 0; i < 3; i++) omega_relative[i] = d->omega[i] - s_omega0[i];
     attitude_rate(set, p, omega_relative, p_dot);
     gyroscopic_torque(d->law.inertia, d->omega, gyroscopic);
     double m_g[3] = {0.0, 0.0, 0.0};
     if (d->law.compensate_gravity_gradient) {
-        gravity_gradient_torque(s, d->law.inertia, d->orbit.n, (reference_frame)d->orbit.reference_frame, time, m_g);
+        gravity_gradient_torque(mat3_const(s), d->law.inertia, d->orbit.n, (reference_frame)d->orbit.reference_frame, time, m_g);
     }
     for (int i = 0; i < 3; i++) torque[i] = d->result.m_c[i] + m_g[i] - gyroscopic[i];
     mat3_mul_vec(d->inertia_inverse, torque, omega_dot);
@@ -263,16 +263,16 @@ fmu_status controller_output_rates(void *data, double time, const fmu_instance *
     }
 
     double momentum[3], momentum_rate[3], first[3], second[3], acceleration[3], j_acceleration[3];
-    mat3_mul_vec(d->law.inertia, d->omega, momentum);
-    mat3_mul_vec(d->law.inertia, omega_dot, momentum_rate);
+    mat3_mul_vec(mat3_const(d->law.inertia), d->omega, momentum);
+    mat3_mul_vec(mat3_const(d->law.inertia), omega_dot, momentum_rate);
     vec3_cross(omega_dot, momentum, first);
     vec3_cross(d->omega, momentum_rate, second);
     for (int i = 0; i < 3; i++) acceleration[i] = jerk[i] - (omega_dot[i] - d->omega_c_rate[i]) / d->law.tau;
-    mat3_mul_vec(d->law.inertia, acceleration, j_acceleration);
+    mat3_mul_vec(mat3_const(d->law.inertia), acceleration, j_acceleration);
     double m_g_rate[3] = {0.0, 0.0, 0.0};
     if (d->law.compensate_gravity_gradient) {
-        gravity_gradient_torque_rate(s, d->law.inertia, d->orbit.n, (reference_frame)d->orbit.reference_frame, time,
-                                     omega_relative, m_g_rate);
+        gravity_gradient_torque_rate(mat3_const(s), mat3_const(d->law.inertia), d->orbit.n,
+                                     (reference_frame)d->orbit.reference_frame, time, omega_relative, m_g_rate);
     }
     for (int i = 0; i < 3; i++) d->m_c_rate[i] = first[i] + second[i] + j_acceleration[i] - m_g_rate[i];
     return FMU_OK;

@@ -1,55 +1,16 @@
-/* The FMI 2.0 functions of co-simulation: stepping, status and the input and
- * output derivatives of rates.c. */
-#include <math.h>
-#include <string.h>
-
+/* The FMI 2.0 functions of co-simulation: stepping, status and input and
+ * output derivatives (rates.c). */
 #include "fmi2_layer.h"
+#include "life_cycle.h"
 #include "rates.h"
-
-/* Time points closer than this are the same communication point. */
-static double time_tolerance(double time)
-{
-    return 1e-10 * fmax(1.0, fabs(time));
-}
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                       fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
 {
     (void)noSetFMUStatePriorToCurrentPoint;
     REQUIRE_STATE(FMI2_DO_STEP);
-    fmu_instance *instance = INSTANCE;
-    const double t = currentCommunicationPoint, h = communicationStepSize;
-    if (!isfinite(t) || fabs(t - instance->time) > time_tolerance(instance->time)) {
-        instance_log(instance, FMU_ERROR,
-                     "fmi2DoStep: currentCommunicationPoint = %.17g does not match the FMU time %.17g",
-                     t, instance->time);
-        return fmi2_status(instance_status(instance, FMU_ERROR));
-    }
-    if (!(isfinite(h) && h > 0.0)) {
-        instance_log(instance, FMU_ERROR, "fmi2DoStep: communicationStepSize = %g must be > 0", h);
-        return fmi2_status(instance_status(instance, FMU_ERROR));
-    }
-    if (instance->stop_time_defined && t + h > instance->stop_time + time_tolerance(instance->stop_time)) {
-        instance_log(instance, FMU_ERROR, "fmi2DoStep: a step to t = %.17g goes past stopTime = %.17g",
-                     t + h, instance->stop_time);
-        return fmi2_status(instance_status(instance, FMU_ERROR));
-    }
-    const size_t size = instance->model->info->data_size;
-    const double start = instance->time;
-    memcpy(instance->rollback, instance->data, size);
-    const fmu_status status = instance->model->do_step(instance->data, start, h, instance);
-    if (status >= FMU_DISCARD) {
-        memcpy(instance->data, instance->rollback, size);
-        instance_log(instance, status,
-                     "fmi2DoStep: step from t = %.6g refused; the FMU stays at t = %.6g", start, start);
-        if (status == FMU_DISCARD) instance->state = STATE_STEP_FAILED;
-        return fmi2_status(instance_status(instance, status));
-    }
-    /* outputs are computed when read, and refused there when not finite */
-    instance->time = t + h;
-    rates_clear_inputs(instance);
-    instance_touch(instance);
-    return fmi2_status(status);
+    return fmi2_status(life_cycle_do_step(INSTANCE, currentCommunicationPoint, communicationStepSize,
+                                          NAME_OF(FMI2_DO_STEP)));
 }
 
 fmi2Status fmi2CancelStep(fmi2Component c)
@@ -105,8 +66,6 @@ fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2Stri
     if (instance_null_argument(INSTANCE, value, NAME_OF(FMI2_GET_STRING_STATUS), "value")) return fmi2Error;
     return status_not_available(INSTANCE, "fmi2GetStringStatus", (int)s);
 }
-
-_Static_assert(sizeof(fmi2Integer) == sizeof(int), "fmi2Integer is the core's int");
 
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[])

@@ -33,12 +33,8 @@ extern const fmu_call_rule FMI2_RULES[FMI2_FUNCTION_COUNT];
     if (!instance_allows(INSTANCE, &FMI2_RULES[FUNCTION])) return fmi2Error
 #define NAME_OF(FUNCTION) (FMI2_RULES[FUNCTION].name)
 
-/* A compile-time check that C99 allows (it has no _Static_assert): an array
- * of negative size does not compile. */
-#define FMI2_STATIC_ASSERT(CONDITION, NAME) typedef char NAME[(CONDITION) ? 1 : -1]
-
 /* fmi2Status has the values of fmu_status from fmi2OK to fmi2Error. */
-FMI2_STATIC_ASSERT((int)fmi2OK == (int)FMU_OK && (int)fmi2Warning == (int)FMU_WARNING &&
+FMU_STATIC_ASSERT((int)fmi2OK == (int)FMU_OK && (int)fmi2Warning == (int)FMU_WARNING &&
                    (int)fmi2Discard == (int)FMU_DISCARD && (int)fmi2Error == (int)FMU_ERROR,
                    fmi2_status_agrees_with_fmu_status);
 static inline fmi2Status fmi2_status(fmu_status status)

@@ -3,7 +3,7 @@
 #include "variables.h"
 
 /* the FMI 2.0 types are the core's int and unsigned */
-FMI2_STATIC_ASSERT(sizeof(fmi2Integer) == sizeof(int) && sizeof(fmi2Boolean) == sizeof(int) &&
+FMU_STATIC_ASSERT(sizeof(fmi2Integer) == sizeof(int) && sizeof(fmi2Boolean) == sizeof(int) &&
                    sizeof(fmi2ValueReference) == sizeof(unsigned), fmi2_types_are_int_and_unsigned);
 
 #define GET(FUNCTION, TYPE) \

@@ -284,7 +284,7 @@ fmu_status plant_output_rates(void *data, double time, const fmu_instance *insta
 
     double s[3][3], s_omega0[3], omega_relative[3];
     set->dcm(d->attitude, s);
-    mat3_mul_vec(s, d->omega0, s_omega0);
+    mat3_mul_vec(mat3_const(s), d->omega0, s_omega0);
     for (int i = 0; i < 3; i++) omega_relative[i] = d->omega[i] - s_omega0[i];
     attitude_rate(&ATTITUDE_EULER312_SET, d->phi, omega_relative, d->phi_rate);
     attitude_rate(&ATTITUDE_QUATERNION_SET, d->lambda, omega_relative, d->lambda_rate);
@@ -292,8 +292,8 @@ fmu_status plant_output_rates(void *data, double time, const fmu_instance *insta
     attitude_rate(&ATTITUDE_MRP_SET, d->sigma, omega_relative, d->sigma_rate);
     memset(d->m_g_rate, 0, sizeof d->m_g_rate);
     if (d->gravity_gradient) {
-        gravity_gradient_torque_rate(s, d->inertia, d->n, (reference_frame)d->reference_frame, time, omega_relative,
-                                     d->m_g_rate);
+        gravity_gradient_torque_rate(mat3_const(s), mat3_const(d->inertia), d->n, (reference_frame)d->reference_frame,
+                                     time, omega_relative, d->m_g_rate);
     }
     return FMU_OK;
 }
