@@ -112,6 +112,9 @@ RULES = [
          replace="--runs 20 --stop 200 "),
     Rule(r"--vary plant\.omega_start\[1\]=-0\.02:0\.02:5$", "40 runs of 2000 s: each shortened "
          "to 200 s (--stop 200)", "README.md", replace=r"\g<0> --stop 200"),
+    Rule(r"^attitude-fmu montecarlo paper-tracking --runs 200 --seed 1$", "200 runs of 400 s: "
+         "shortened to 10 runs of 40 s", "orchestration/README.md",
+         replace="attitude-fmu montecarlo paper-tracking --runs 10 --seed 1 --stop 40"),
     Rule(r"--scheduler tcp://HOST:8786", "needs your cluster's address (HOST); "
          "tests/test_batch.py runs --scheduler against a LocalCluster", "README.md", skip=True),
     # as written, with what they must do
