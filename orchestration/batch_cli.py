@@ -105,6 +105,27 @@ def add_interface_options(parser):
                         help=f"model exchange: the solver's relative tolerance (default {DEFAULT_RTOL:g})")
 
 
+def add_coupling_options(parser, batch):
+    """--coupling, --engine, --tolerance of co-simulation: of run (engine master by default)
+    and, with batch, of sweep and montecarlo (engine auto by default)."""
+    parser.add_argument("--coupling", choices=COUPLINGS, default="hold",
+                        help="how the torque is applied over a communication step: held at its "
+                             "value at t_k (hold, the default), interpolated with the controller's "
+                             "derivative dM_c/dt (derivatives, an O(H^2) error) or with the slope "
+                             "of the last two points (extrapolate)")
+    engines, default = (ENGINES + ("auto",), "auto") if batch else (ENGINES, "master")
+    parser.add_argument("--engine", choices=engines, default=default,
+                        help="who runs the plant-controller pair: the two FMUs under the fmpy "
+                             "master (master) or the AttitudeLoop FMU, which makes the same "
+                             "exchange in C (loop; Gauss-Seidel only, the same results"
+                             + ("; auto, the default: loop where the scenario and the ordering "
+                                "allow it, about 2x the runs/s)" if batch else "); default: master"))
+    parser.add_argument("--tolerance", type=positive_float, metavar="RTOL",
+                        help="relative tolerance for the FMUs' fmi2SetupExperiment: the plant then "
+                             "integrates each step with error-controlled Dormand-Prince 5(4) steps "
+                             "to it (default: none, fixed RK4 steps of internalStep)")
+
+
 def interface_arguments(arguments):
     """The run() keywords of --interface, --solver, --rtol, or of --coupling and --tolerance
     for co-simulation."""
@@ -138,19 +159,7 @@ def _common_options(parser):
                         help="stop time in s (default: the scenario's)")
     parser.add_argument("--ordering", choices=ORDERINGS,
                         help="exchange order (default: the scenario's)")
-    parser.add_argument("--coupling", choices=COUPLINGS,
-                        help="how the torque is applied over a step: held (hold, the default), "
-                             "interpolated with the controller's derivative (derivatives) or "
-                             "extrapolated from the last two points (extrapolate)")
-    parser.add_argument("--engine", choices=ENGINES + ("auto",), default="auto",
-                        help="who runs the plant-controller pair: the two FMUs under the fmpy master "
-                             "(master) or the AttitudeLoop FMU, which makes the same exchange in C "
-                             "(loop; Gauss-Seidel only, the same rows, about 2x the runs/s); auto, "
-                             "the default: loop where the scenario and the ordering allow it")
-    parser.add_argument("--tolerance", type=positive_float, metavar="RTOL",
-                        help="relative tolerance for the FMUs' fmi2SetupExperiment: the plant then "
-                             "integrates each step with error-controlled Dormand-Prince 5(4) steps "
-                             "to it (default: none, fixed RK4 steps of internalStep)")
+    add_coupling_options(parser, batch=True)
     parser.add_argument("--record-interval", type=counting_number, metavar="N",
                         help="record every N-th communication point, which the metrics are "
                              "computed from (default: the scenario's)")

@@ -19,8 +19,7 @@ from pathlib import Path
 
 from .arguments import (UsageError, attach_negative_values, check_experiment, counting_number,
                         positive_float)
-from .batch_cli import add_batch_commands, add_interface_options, interface_arguments
-from .interfaces import COUPLINGS, ENGINES
+from .batch_cli import add_batch_commands, add_coupling_options, add_interface_options, interface_arguments
 from .scenario import ORDERINGS, scenario_description, scenario_names
 
 EXIT_FAILED = 1         # nothing written: bad parameters or FMUs, or a failed comparison
@@ -90,19 +89,7 @@ def _parser():
                           "scenario's, gauss-seidel)")
     run.add_argument("--record-interval", type=counting_number, metavar="N",
                      help="record every N-th communication point (default: the scenario's)")
-    run.add_argument("--coupling", choices=COUPLINGS, default="hold",
-                     help="how the torque is applied over a communication step: held at its "
-                          "value at t_k (hold, the default), interpolated with the controller's "
-                          "derivative dM_c/dt (derivatives, an O(H^2) error) or with the slope of "
-                          "the last two points (extrapolate)")
-    run.add_argument("--engine", choices=ENGINES, default="master",
-                     help="who runs the plant-controller pair: the two FMUs under the fmpy master "
-                          "(master, the default) or the AttitudeLoop FMU, which makes the same "
-                          "exchange in C (loop; Gauss-Seidel only, the same results)")
-    run.add_argument("--tolerance", type=positive_float, metavar="RTOL",
-                     help="relative tolerance for the FMUs' fmi2SetupExperiment: the plant then "
-                          "integrates each step with error-controlled Dormand-Prince 5(4) steps to "
-                          "it (default: none, fixed RK4 steps of internalStep)")
+    add_coupling_options(run, batch=False)
     run.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                      help="folder for the CSV and the figures (default: results)")
     run.add_argument("--no-plots", action="store_true",

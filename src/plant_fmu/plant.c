@@ -266,6 +266,16 @@ fmu_status plant_step(void *data, double time, double step, const fmu_instance *
     return FMU_OK;
 }
 
+/* x = (p, omega), the integrated state of d, and x_dot, its right-hand side at `time`. */
+static void current_rates(const plant_data *d, const attitude_parameterization *set, double time, double x[],
+                          double x_dot[])
+{
+    memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
+    memcpy(&x[set->size], d->omega, sizeof d->omega);
+    const plant_rhs_context context = {d, time};
+    plant_rhs(time, x, x_dot, &context);
+}
+
 /* The outputs' derivatives along the motion: each attitude output's
  * kinematics (12), (13), (19), (25) at the relative rate omega - S omega0,
  * domega/dt from Euler's equation (28) under the torque M_c given, and the
@@ -276,10 +286,7 @@ fmu_status plant_output_rates(void *data, double time, const fmu_instance *insta
     const attitude_parameterization *set = integrated_set(d, instance);
     if (!set) return FMU_ERROR;
     double x[RK4_MAX_STATES], x_dot[RK4_MAX_STATES];
-    memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
-    memcpy(&x[set->size], d->omega, sizeof d->omega);
-    const plant_rhs_context context = {d, time};
-    plant_rhs(time, x, x_dot, &context);
+    current_rates(d, set, time, x, x_dot);
     memcpy(d->omega_dot, &x_dot[set->size], sizeof d->omega_dot);
 
     double s[3][3], s_omega0[3], omega_relative[3];
@@ -308,10 +315,7 @@ fmu_status plant_derivatives(void *data, double time, const fmu_instance *instan
     const attitude_parameterization *set = integrated_set(d, instance);
     if (!set) return FMU_ERROR;
     double x[RK4_MAX_STATES], x_dot[RK4_MAX_STATES];
-    memcpy(x, d->attitude, (size_t)set->size * sizeof(double));
-    memcpy(&x[set->size], d->omega, sizeof d->omega);
-    const plant_rhs_context context = {d, time};
-    plant_rhs(time, x, x_dot, &context);
+    current_rates(d, set, time, x, x_dot);
     d->attitude_dot[3] = 0.0;
     memcpy(d->attitude_dot, x_dot, (size_t)set->size * sizeof(double));
     memcpy(d->omega_dot, &x_dot[set->size], sizeof d->omega_dot);
