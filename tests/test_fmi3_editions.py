@@ -73,9 +73,9 @@ def largest_difference(result2, result3):
 
 
 def quiet_logger(environment, instance, status, category, message):
-    """The 2.0 runs' logger, alive for the whole process: fmpy's logger proxy forwards every
-    later FMU's messages to the last logger registered with it (fmpy.logging.addLoggerProxy),
-    so a logger freed after its test would be called by the next run."""
+    """The 2.0 runs' logger: quiet. (fmpy drops the callback it wraps it in after each run;
+    tests/conftest.py points fmpy's logger proxy back at one that lives as long as the
+    process.)"""
 
 
 def run_both(name, interface, start_values, stop_time, **options):
