@@ -15,14 +15,19 @@
 /* measured quaternions farther than this from unit norm are refused */
 #define QUATERNION_NORM_TOLERANCE 1e-3
 
+/* The parameter set of the law, or NULL after logging why not. */
+static const attitude_parameterization *law_set(const controller_data *d, const fmu_instance *instance)
+{
+    const attitude_parameterization *set = attitude_parameterization_of(d->law_set);
+    if (!set) fmu_log(instance, FMU_ERROR, "law = %d is not 1..4", d->law_set);
+    return set;
+}
+
 fmu_status controller_start(void *data, double start_time, const fmu_instance *instance)
 {
     (void)start_time;
     controller_data *d = data;
-    if (!attitude_parameterization_of(d->law_set)) {
-        fmu_log(instance, FMU_ERROR, "law = %d is not 1..4", d->law_set);
-        return FMU_ERROR;
-    }
+    if (!law_set(d, instance)) return FMU_ERROR;
     const int frame = d->orbit.reference_frame;
     if (frame != FRAME_ORBITAL && frame != FRAME_INERTIAL) {
         fmu_log(instance, FMU_ERROR, "referenceFrame = %d is not 1 (orbital) or 2 (inertial)", frame);
@@ -142,11 +147,8 @@ static const char *singularity(const controller_data *d, const double p[], doubl
 fmu_status controller_outputs(void *data, double time, const fmu_instance *instance)
 {
     controller_data *d = data;
-    const attitude_parameterization *set = attitude_parameterization_of(d->law_set);
-    if (!set) {
-        fmu_log(instance, FMU_ERROR, "law = %d is not 1..4", d->law_set);
-        return FMU_ERROR;
-    }
+    const attitude_parameterization *set = law_set(d, instance);
+    if (!set) return FMU_ERROR;
     double p[4];
     if (measured_attitude(d, p, instance) != FMU_OK) return FMU_ERROR;
     attitude_target target;
@@ -237,11 +239,8 @@ static void required_acceleration_at(const controller_data *d, const attitude_pa
 fmu_status controller_output_rates(void *data, double time, const fmu_instance *instance)
 {
     controller_data *d = data;
-    const attitude_parameterization *set = attitude_parameterization_of(d->law_set);
-    if (!set) {
-        fmu_log(instance, FMU_ERROR, "law = %d is not 1..4", d->law_set);
-        return FMU_ERROR;
-    }
+    const attitude_parameterization *set = law_set(d, instance);
+    if (!set) return FMU_ERROR;
     double p[4], p_dot[4], omega_dot[3], omega_relative[3], s[3][3];
     if (measured_attitude(d, p, instance) != FMU_OK) return FMU_ERROR;
     modelled_motion(d, set, p, time, p_dot, omega_dot, omega_relative, s);
@@ -284,10 +283,7 @@ fmu_status controller_step(void *data, double time, double step, const fmu_insta
 {
     (void)step;
     const controller_data *d = data;
-    if (!attitude_parameterization_of(d->law_set)) {
-        fmu_log(instance, FMU_ERROR, "law = %d is not 1..4", d->law_set);
-        return FMU_ERROR;
-    }
+    if (!law_set(d, instance)) return FMU_ERROR;
     double p[4], value, limit;
     if (measured_attitude(d, p, instance) != FMU_OK) return FMU_ERROR;
     const char *why = singularity(d, p, &value, &limit);
