@@ -19,3 +19,6 @@ controller's derivative dM_c/dt, or extrapolated from the last two communication
 ENGINES = ("master", "loop")
 """Co-simulation: the two-FMU fmpy master, or the plant-controller pair in the AttitudeLoop
 FMU (orchestration.loop_engine)."""
+
+FMI_VERSIONS = (2, 3)
+"""The editions of the project's FMUs a scenario runs: FMI 2.0 (fmus/) or 3.0 (fmus/fmi3/)."""

@@ -9,7 +9,9 @@ overrides go to the loop's prefixed variables ("plant.J[1,1]", "controller.tau")
 loopStep = H and the coupling, so that the loop computes what the two-FMU master computes
 at H. Its Result has the two-FMU master's columns, names and parameters ("M_c[1]",
 "controller.tau"), with engine = "loop"; a run stopped by the loop's plant or controller
-raises SimulationStopped naming the instance "loop". Gauss–Seidel ordering only.
+raises SimulationStopped naming the instance "loop". Gauss–Seidel ordering only. The
+loop FMU is of the FMI version of the scenario's FMUs (fmi=3: the 3.0 editions); it makes
+every coupling inside, so FMI 3.0 runs here under every coupling.
 """
 
 import numpy as np
@@ -37,23 +39,26 @@ class LoopMaster(Master):
     and columns, never instantiated) that runs the AttitudeLoop FMU instead."""
 
     engine = "loop"
+    couples_inside = True
 
-    def __init__(self, scenario):
-        super().__init__(scenario)
+    def __init__(self, scenario, fmi=None):
+        super().__init__(scenario, fmi)
         try:
             self.prefixes = self._prefixes()
+            versions = {model.fmi_version for model in self.models.values()}
+            if len(versions) != 1:
+                raise ValueError(f"--engine loop: {self.scenario.name} mixes FMI 2.0 and 3.0 FMUs.")
             self._loop = Master(Scenario(
                 name=self.scenario.name, description=self.scenario.description, folder=self.scenario.folder,
-                components=[Component(name="loop", source=str(fmu_path(LOOP)), connectors={}, parameters={})],
+                components=[Component(name="loop", source=str(fmu_path(LOOP, fmi_version=versions.pop())),
+                                      connectors={}, parameters={})],
                 connections=[], start_time=self.scenario.start_time, stop_time=self.scenario.stop_time,
                 step_size=self.scenario.step_size, ordering="gauss-seidel",
                 record_interval=self.scenario.record_interval))
         except BaseException:
             self.close()
             raise
-        outputs = {name: [v for v in model.description.modelVariables
-                          if v.causality == "output" and v.type == "Real"]
-                   for name, model in self.models.items()}
+        outputs = {name: model.real_outputs() for name, model in self.models.items()}
         self.columns = ["time"] + column_names(outputs)
         self._loop_columns = ["time"] + [self.prefixes[name] + v.name
                                          for name, variables in outputs.items() for v in variables]
@@ -67,9 +72,9 @@ class LoopMaster(Master):
             raise ValueError(f"--engine loop: {self.scenario.name} is not made of a SpacecraftPlant and an "
                              f"AttitudeController (its FMUs: {', '.join(sorted(models.values()))}).")
         plant, controller = roles["SpacecraftPlant"], roles["AttitudeController"]
-        expected = {(plant, v.name, controller, v.name) for v in self.models[controller].description.modelVariables
+        expected = {(plant, v.name, controller, v.name) for v in self.models[controller].variables.values()
                     if v.causality == "input"}
-        expected |= {(controller, v.name, plant, v.name) for v in self.models[plant].description.modelVariables
+        expected |= {(controller, v.name, plant, v.name) for v in self.models[plant].variables.values()
                      if v.causality == "input"}
         given = {(c.start_element, c.start_connector, c.end_element, c.end_connector)
                  for c in self.scenario.connections}
@@ -91,8 +96,7 @@ class LoopMaster(Master):
             raise ValueError("--engine loop makes the Gauss-Seidel exchange only; use the master for "
                              f"ordering {ordering!r}.")
         coupling = "hold" if coupling is None else coupling
-        if coupling not in COUPLINGS:
-            raise ValueError(f"coupling {coupling!r} is not one of {', '.join(COUPLINGS)}.")
+        self.check_coupling(coupling)
         step_size, stop_time, _, record_interval, _ = self._options(step_size, stop_time, None, record_interval)
         values = self.parameter_values(parameters or {})
         loop_values = {f"loop.{self.prefixes[name]}{variable}": value

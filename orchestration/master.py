@@ -1,4 +1,4 @@
-"""A fixed-step co-simulation master for a scenario's FMUs (FMI 2.0 co-simulation).
+"""A fixed-step co-simulation master for a scenario's FMUs (FMI 2.0 or 3.0 co-simulation).
 
 At every communication point t_k = t0 + k·H the master moves the connected outputs to the
 connected inputs and then steps every FMU from t_k to t_k + H:
@@ -51,6 +51,12 @@ it keeps nothing it allocates and looks nothing up by name.
 A status of fmi2Discard, fmi2Error or fmi2Fatal stops the run: SimulationStopped names
 the FMU, the function, the time and the FMU's log messages, and carries the result up
 to the last communication point reached.
+
+FMI 3.0 FMUs (orchestration/fmi3.py) run in the same loop: the FMI version is read from
+each FMU's model description, their arrays go under the 2.0 scalar names ("J[1,1]",
+"M_c[2]"), so one scenario serves both editions, and fmi3DoStep's fmi3Discard stops the
+run as fmi2Discard does. FMI 3.0 has no input derivatives: its FMUs run under coupling
+hold only (check_coupling).
 """
 
 import difflib
@@ -71,10 +77,16 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
 from fmpy.logging import addLoggerProxy
 
 from .fmus import MODELS, fmu_path
-from .interfaces import COUPLINGS, ENGINES, INTERFACES
+from .interfaces import COUPLINGS, ENGINES, FMI_VERSIONS, INTERFACES
 from .scenario import ORDERINGS, load_scenario
 
-STATUS_NAMES = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending")
+STATUSES = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
+STATUS_NAMES = tuple(f"fmi2{status}" for status in STATUSES)
+
+
+def status_name(function, status):
+    """The name of `status` in the standard of `function` ("fmi3DoStep", 2 -> "fmi3Discard")."""
+    return function[:4] + STATUSES[status]
 
 PROGRESS_UPDATES = 100   # calls of the progress callback per run
 
@@ -115,21 +127,23 @@ class SimulationStopped(Exception):
         self.status = status
         self.time = time
         self.result = result
-        self.reason = (f"{instance}: {function} returned {STATUS_NAMES[status]} at "
+        self.reason = (f"{instance}: {function} returned {status_name(function, status)} at "
                        f"t = {time:.10g} s")
         super().__init__(self.reason + _log_of(instance, result.messages))
 
 
 @dataclass(frozen=True)
 class LogMessage:
-    """A message an FMU passed to the logger callback."""
+    """A message an FMU passed to the logger callback (standard: "fmi2" or "fmi3")."""
     instance: str
     status: int
     category: str
     message: str
+    standard: str = "fmi2"
 
     def __str__(self):
-        return f"[{self.instance}] {STATUS_NAMES[self.status]} ({self.category}): {self.message}"
+        return (f"[{self.instance}] {status_name(self.standard, self.status)} ({self.category}): "
+                f"{self.message}")
 
 
 @dataclass
@@ -152,28 +166,43 @@ class Result:
     coupling: str = "hold"
     notes: list = field(default_factory=list)   # the connections held under another coupling
     engine: str = "master"              # or "loop" (orchestration.loop_engine)
+    fmi: str = "2.0"                    # the FMUs' FMI version ("2.0", "3.0"; "2.0+3.0" mixed)
 
 
 class Model:
-    """An FMU file, extracted once, with its model description read once."""
+    """An FMU file, extracted once, with its model description read once.
+
+    fmi_version: 2 or 3; variables: {name: variable} as FMI 2.0 declares them (of a 3.0
+    FMU: every array element as its 2.0 scalar, orchestration/fmi3.py), elements: of a 3.0
+    FMU, {name: fmi3.Element}, where each scalar lies in its array."""
 
     def __init__(self, path):
         self.path = Path(path)
         self.description = read_model_description(str(path))
-        if self.description.fmiVersion != "2.0" or self.description.coSimulation is None:
-            raise ValueError(f"{path}: not an FMI 2.0 co-simulation FMU.")
-        self.variables = {v.name: v for v in self.description.modelVariables}
+        if self.description.fmiVersion not in ("2.0", "3.0") or self.description.coSimulation is None:
+            raise ValueError(f"{path}: not an FMI 2.0 or 3.0 co-simulation FMU.")
+        self.fmi_version = int(self.description.fmiVersion[0])
+        if self.fmi_version == 3:
+            from .fmi3 import scalar_variables  # noqa: PLC0415 (it imports this module)
+            self.variables, self.elements = scalar_variables(self.description)
+        else:
+            self.variables, self.elements = {v.name: v for v in self.description.modelVariables}, {}
         self.unzipdir = extract(str(path))
+
+    def real_outputs(self):
+        """The Real outputs, in the model description's order."""
+        return [v for v in self.variables.values() if v.causality == "output" and v.type == "Real"]
 
     def close(self):
         shutil.rmtree(self.unzipdir, ignore_errors=True)
 
 
-def simulate(scenario, interface="co-simulation", engine="master", **options):
+def simulate(scenario, interface="co-simulation", engine="master", fmi=None, **options):
     """Run `scenario` (a Scenario, a shipped scenario's name or an SSP folder) once; the
     options are those of Master.run, or with interface="model-exchange" those of
     model_exchange.ModelExchangeMaster.run. engine="loop": the plant–controller pair in the
-    AttitudeLoop FMU (orchestration.loop_engine)."""
+    AttitudeLoop FMU (orchestration.loop_engine). fmi: 2 or 3, the edition of the project's
+    FMUs the scenario names (see Master)."""
     if interface not in INTERFACES:
         raise ValueError(f"interface {interface!r} is not one of {', '.join(INTERFACES)}.")
     if engine not in ENGINES:
@@ -186,7 +215,7 @@ def simulate(scenario, interface="co-simulation", engine="master", **options):
         master_class = LoopMaster
     else:
         master_class = Master
-    with master_class(scenario) as master:
+    with master_class(scenario, fmi=fmi) as master:
         return master.run(**options)
 
 
@@ -195,14 +224,24 @@ class Master:
     and keeps the instances, reset between runs, until close(). Not for use by two threads
     at once.
 
+    fmi: None, 2 or 3. A component whose source is a file of the scenario runs that FMU,
+    FMI 2.0 or 3.0 as its model description says (with fmi given, it must be that
+    version); one whose source names a project model ("resources/SpacecraftPlant.fmu"
+    with no such file, the shipped scenarios) runs the project's FMU of that name, the
+    FMI 3.0 edition with fmi=3, else the 2.0 one.
+
     last_messages: the FMUs' log messages of the last run, also of one that raised.
     """
 
     fmu_class = FMU2Slave   # how the FMUs are instantiated: for co-simulation
 
     engine = "master"
+    couples_inside = False  # whether one FMU makes the coupling inside (loop_engine)
 
-    def __init__(self, scenario):
+    def __init__(self, scenario, fmi=None):
+        if fmi not in (None,) + FMI_VERSIONS:
+            raise ValueError(f"fmi {fmi!r} is not one of {', '.join(map(str, FMI_VERSIONS))}.")
+        self.fmi = fmi
         self.scenario = load_scenario(scenario) if isinstance(scenario, (str, Path)) else scenario
         self.models = {}
         self.last_messages = []
@@ -210,7 +249,11 @@ class Master:
         self._loops = {}        # (ordering, coupling) -> _Loop, built on its first run
         try:
             for component in self.scenario.components:
-                self.models[component.name] = Model(self._fmu_file(component))
+                model = self.models[component.name] = Model(self._fmu_file(component))
+                if fmi is not None and model.fmi_version != fmi:
+                    raise ValueError(f"--fmi {fmi}: {component.name}'s source {component.source} is an "
+                                     f"FMI {model.description.fmiVersion} FMU (a scenario's own FMUs run "
+                                     "as they are).")
             self.links = self._links()
         except BaseException:
             self.close()
@@ -221,6 +264,23 @@ class Master:
 
     def __exit__(self, *exc_info):
         self.close()
+
+    @property
+    def fmi_version(self):
+        """The FMI version of the scenario's FMUs: "2.0", "3.0", or "2.0+3.0" mixed."""
+        return "+".join(sorted({model.description.fmiVersion for model in self.models.values()}))
+
+    def check_coupling(self, coupling):
+        """ValueError unless `coupling` (one of COUPLINGS) can run: derivatives and
+        extrapolate set input derivatives, which FMI 3.0 co-simulation does not have (unless
+        the coupling is made inside an FMU)."""
+        if coupling not in COUPLINGS:
+            raise ValueError(f"coupling {coupling!r} is not one of {', '.join(COUPLINGS)}.")
+        fmi3 = [name for name, model in self.models.items() if model.fmi_version == 3]
+        if coupling != "hold" and fmi3 and not self.couples_inside:
+            raise ValueError(f"--coupling {coupling} sets input derivatives (fmi2SetRealInputDerivatives), "
+                             f"which FMI 3.0 co-simulation does not have ({', '.join(fmi3)}: FMI 3.0): "
+                             "use --coupling hold, --engine loop (its AttitudeLoop couples inside) or --fmi 2.")
 
     def close(self):
         """Free the FMU instances and remove the extracted FMUs."""
@@ -253,8 +313,7 @@ class Master:
         step_size, stop_time, ordering, record_interval, n_steps = self._options(
             step_size, stop_time, ordering, record_interval)
         coupling = "hold" if coupling is None else coupling
-        if coupling not in COUPLINGS:
-            raise ValueError(f"coupling {coupling!r} is not one of {', '.join(COUPLINGS)}.")
+        self.check_coupling(coupling)
         if tolerance is not None and not 0.0 < tolerance < 1.0:
             raise ValueError(f"tolerance {tolerance!r} must lie in (0, 1).")
         values = self.parameter_values(parameters or {})
@@ -308,22 +367,20 @@ class Master:
             interface=interface,
             coupling=coupling,
             notes=list(notes),
-            engine=self.engine)
+            engine=self.engine,
+            fmi=self.fmi_version)
         if failure is not None:
             raise SimulationStopped(*failure, result)
         return result
 
     def read(self, component, names):
         """{name: value} of the variables `names` of `component`'s instance, as the FMU
-        gives them now (after a run: at its end; FMI 2.0 allows fmi2Get* after
-        fmi2Terminate), to check what the FMU was given. ValueError before the first run."""
+        gives them now (after a run: at its end; FMI 2.0 and 3.0 allow getting values after
+        terminating), to check what the FMU was given. ValueError before the first run."""
         instance = self._instances.get(component)
         if instance is None or instance.component.value is None:
             raise ValueError(f"{component}: no instance to read from; run the master first.")
-        getters = {"Real": "getReal", "Integer": "getInteger", "Enumeration": "getInteger",
-                   "Boolean": "getBoolean"}
-        variables = [self.models[component].variables[name] for name in names]
-        return {v.name: instance.call(getters[v.type], [v.valueReference])[0] for v in variables}
+        return {name: instance.value(self.models[component].variables[name]) for name in names}
 
     def parameter_values(self, overrides):
         """{component: [(variable, value), ...]}: the scenario's parameter values with
@@ -363,7 +420,7 @@ class Master:
         for component in self.scenario.components:
             instance = self._instances.get(component.name)
             if instance is None:
-                instance = _Instance(component.name, self.models[component.name], self.fmu_class)
+                instance = self._new_instance(component.name, self.models[component.name])
                 self._instances[component.name] = instance
             instance.start_run(self.last_messages)
             instances.append(instance)
@@ -375,22 +432,30 @@ class Master:
             for note in loop.notes:
                 LOG.info("%s: %s", self.scenario.name, note)
         for instance in instances:
-            instance.call("enterInitializationMode")
+            instance.enter_initialization_mode()
         loop.initialize()
         for instance in instances:
-            instance.call("exitInitializationMode")
+            instance.exit_initialization_mode()
             instance.initialized = True
         return loop
 
+    def _new_instance(self, name, model):
+        """The _Instance of `model` (fmi3.Instance3 for an FMI 3.0 FMU)."""
+        if model.fmi_version == 3:
+            from .fmi3 import Instance3  # noqa: PLC0415 (it imports this module)
+            return Instance3(name, model)
+        return _Instance(name, model, self.fmu_class)
+
     def _fmu_file(self, component):
         """The FMU of a component: its source relative to the scenario folder when that file
-        exists, else the project's built FMU of the same name (see fmus.fmu_path)."""
+        exists, else the project's built FMU of the same name in the edition of self.fmi
+        (see fmus.fmu_path)."""
         path = self.scenario.folder / component.source
         if path.is_file():
             return path
         model = Path(component.source).stem
         if model in MODELS:
-            return fmu_path(model)
+            return fmu_path(model, fmi_version=self.fmi or 2)
         raise FileNotFoundError(f"{self.scenario.name}: the source {component.source!r} of "
                                 f"{component.name} is not at {path}.")
 
@@ -456,7 +521,7 @@ def settable_variable(model, component, name):
     one of that name that can be set before initialization."""
     variable = model.variables.get(name)
     if variable is None:
-        settable = [v.name for v in model.description.modelVariables
+        settable = [v.name for v in model.variables.values()
                     if v.causality in ("parameter", "input")]
         raise ParameterError(f"{component}.{name}: {model.description.modelName} has no "
                              f"variable {name!r}." + did_you_mean(name, settable))
@@ -594,16 +659,18 @@ class _Instance:
         # NULL until instantiated; set in place, so that the loop's arguments follow it
         self.component = c_void_p()
 
+    standard = "fmi2"
+
     def start_run(self, messages):
         """Route the instance's log to `messages` and make it ready to set up: instantiated
-        on its first run, fmi2Reset after a run. SetupError when it cannot be instantiated
-        or after fmi2Fatal, past which FMI 2.0 allows no call of the FMU."""
+        on its first run, reset after a run. SetupError when it cannot be instantiated
+        or after fmi2Fatal (fmi3Fatal), past which the standard allows no call of the FMU."""
         self.messages = messages
         _MESSAGE_LISTS[self.key] = messages
         if self.worst_status >= fmi2Fatal:
-            raise SetupError(f"{self.name}: an earlier call returned fmi2Fatal, after which "
-                             "FMI 2.0 allows no call of the FMU: close this Master and make "
-                             "a new one")
+            raise SetupError(f"{self.name}: an earlier call returned {self.standard}Fatal, after "
+                             "which the standard allows no call of the FMU: close this Master and "
+                             "make a new one")
         if self.component.value is None:
             self._instantiate()
         else:
@@ -640,7 +707,7 @@ class _Instance:
         except FMICallException as error:
             self.worst_status = max(self.worst_status, error.status)
             raise SetupError(f"{self.name}: {error.function} returned "
-                             f"{STATUS_NAMES[error.status]}"
+                             f"{status_name(error.function, error.status)}"
                              + _log_of(self.name, self.messages)) from None
 
     def failed(self, function, status, time):
@@ -674,6 +741,50 @@ class _Instance:
                         raise ParameterError(f"{self.name}.{variable.name} = {value!r} "
                                              f"refused: {error}") from None
 
+    def enter_initialization_mode(self):
+        self.call("enterInitializationMode")
+
+    def exit_initialization_mode(self):
+        self.call("exitInitializationMode")
+
+    def value(self, variable):
+        """The current value of `variable` (one of the model's variables)."""
+        getter = {"Real": "getReal", "Integer": "getInteger", "Enumeration": "getInteger",
+                  "Boolean": "getBoolean"}[variable.type]
+        return self.call(getter, [variable.valueReference])[0]
+
+    def get_calls(self, variables, buffer, offset):
+        """The loop's calls that get the Real `variables` into buffer[offset:]."""
+        return [(self.get_real, self._arguments(variables, buffer, offset), self)]
+
+    def set_calls(self, variables, buffer, offset):
+        """The loop's calls that set the Real `variables` from buffer[offset:]."""
+        return [(self.set_real, self._arguments(variables, buffer, offset), self)]
+
+    def rate_get_call(self, variables, buffer, offset):
+        """The loop's call that gets the first derivatives of the outputs `variables`."""
+        return self.get_derivatives, self._arguments(variables, buffer, offset, orders=True), self
+
+    def rate_set_call(self, variables, buffer, offset):
+        """The loop's call that sets the first derivatives of the inputs `variables`."""
+        return self.set_derivatives, self._arguments(variables, buffer, offset, orders=True), self
+
+    def step_call(self, time, step_size):
+        """The loop's fmi2DoStep from `time` over `step_size` (the loop's c_doubles)."""
+        return self.do_step, (self.component, time, step_size, _TRUE), self
+
+    def _arguments(self, variables, buffer, offset, orders=False):
+        """The arguments of fmi2GetReal or fmi2SetReal (with orders,
+        fmi2GetRealOutputDerivatives or fmi2SetRealInputDerivatives of order 1) getting or
+        setting `variables` from or into buffer[offset:]. The tuple holds the value
+        reference (and order) arrays; `buffer` must outlive it."""
+        n = len(variables)
+        references = (fmi2ValueReference * n)(*[v.valueReference for v in variables])
+        pointer = buffer_pointer(buffer, offset)
+        if orders:
+            return self.component, references, c_size_t(n), (c_int * n)(*[1] * n), pointer
+        return self.component, references, c_size_t(n), pointer
+
     def end_run(self):
         """fmi2Terminate when the run initialized the instance and its state allows it (not
         after fmi2Error or fmi2Fatal); the instance stays for the next run."""
@@ -705,16 +816,13 @@ class _Loop:
         self.step_size = c_double()     # H (s), set at every run
 
         # the record row: time, then every Real output of every instance
-        outputs = {instance.name: [v for v in instance.model.description.modelVariables
-                                   if v.causality == "output" and v.type == "Real"]
-                   for instance in instances}
+        outputs = {instance.name: instance.model.real_outputs() for instance in instances}
         self.columns = ["time"] + column_names(outputs)
         self.row = np.zeros(len(self.columns))
         record_calls = []
         offset = 1
         for instance in instances:
-            record_calls.append(self._call(instance, instance.get_real, outputs[instance.name],
-                                           self.row, offset))
+            record_calls += instance.get_calls(outputs[instance.name], self.row, offset)
             offset += len(outputs[instance.name])
 
         # one buffer per link: a get from its start component, a set of its end component;
@@ -728,10 +836,8 @@ class _Loop:
             buffer = np.zeros(len(pairs))
             self.buffers.append(buffer)
             outputs, inputs = [p[0] for p in pairs], [p[1] for p in pairs]
-            gets.setdefault(start, []).append(
-                self._call(by_name[start], by_name[start].get_real, outputs, buffer, 0))
-            sets.setdefault(start, []).append(
-                self._call(by_name[end], by_name[end].set_real, inputs, buffer, 0))
+            gets.setdefault(start, []).extend(by_name[start].get_calls(outputs, buffer, 0))
+            sets.setdefault(start, []).extend(by_name[end].set_calls(inputs, buffer, 0))
             held = _held_because(by_name[start], by_name[end], coupling)
             if held is not None:
                 if coupling != "hold":
@@ -741,15 +847,13 @@ class _Loop:
             rate = np.zeros(len(pairs))
             self.buffers.append(rate)
             if coupling == "derivatives":
-                rate_get = self._call(by_name[start], by_name[start].get_derivatives, outputs,
-                                      rate, 0, orders=True)
+                rate_get = by_name[start].rate_get_call(outputs, rate, 0)
             else:
                 slope = _Slope(buffer, rate, self.step_size)
                 self.slopes.append(slope)
                 rate_get = (slope.update, (), None)
             rate_gets.setdefault(start, []).append(rate_get)
-            rate_sets.setdefault(start, []).append(
-                self._call(by_name[end], by_name[end].set_derivatives, inputs, rate, 0, orders=True))
+            rate_sets.setdefault(start, []).append(by_name[end].rate_set_call(inputs, rate, 0))
 
         names = list(by_name)
         self.gauss_seidel = [c for n in names for c in gets.get(n, []) + sets.get(n, [])]
@@ -765,27 +869,11 @@ class _Loop:
 
         self.recorder = _Recorder(self.row, self.time)
         record = (self.recorder.record, (), None)
-        steps = [(instance.do_step, (instance.component, self.time, self.step_size, _TRUE),
-                  instance) for instance in instances]
+        steps = [instance.step_call(self.time, self.step_size) for instance in instances]
         # the calls at a communication point: not recorded, recorded, the last one
         self.step = exchange + steps
         self.record_and_step = exchange_and_record + [record] + steps
         self.record_last = exchange_and_record + [record]
-
-    @staticmethod
-    def _call(instance, function, variables, buffer, offset, orders=False):
-        """The call of `function` (fmi2GetReal or fmi2SetReal of `instance`; with orders,
-        fmi2GetRealOutputDerivatives or fmi2SetRealInputDerivatives of order 1) getting or
-        setting `variables` from or into buffer[offset:]. The tuple holds the value
-        reference (and order) arrays; `buffer` must outlive it."""
-        n = len(variables)
-        references = (fmi2ValueReference * n)(*[v.valueReference for v in variables])
-        pointer = cast(c_void_p(buffer.ctypes.data + offset * buffer.itemsize), POINTER(c_double))
-        if orders:
-            arguments = (instance.component, references, c_size_t(n), (c_int * n)(*[1] * n), pointer)
-        else:
-            arguments = (instance.component, references, c_size_t(n), pointer)
-        return function, arguments, instance
 
     def initialize(self):
         """The Gauss–Seidel exchange once, in initialization mode."""
@@ -794,7 +882,7 @@ class _Loop:
             if status > fmi2Warning:
                 instance.worst_status = max(instance.worst_status, status)
                 raise SetupError(f"{instance.name}: {function.__name__} returned "
-                                 f"{STATUS_NAMES[status]} in initialization mode"
+                                 f"{status_name(function.__name__, status)} in initialization mode"
                                  + _log_of(instance.name, instance.messages))
 
     def run(self, start_time, step_size, n_steps, record_interval, progress):
@@ -892,6 +980,11 @@ class _Recorder:
         self.table[self.rows] = self.row
         self.rows += 1
         return 0
+
+
+def buffer_pointer(buffer, offset):
+    """A double* to buffer[offset] (a float64 array that must outlive it)."""
+    return cast(c_void_p(buffer.ctypes.data + offset * buffer.itemsize), POINTER(c_double))
 
 
 def column_names(outputs):

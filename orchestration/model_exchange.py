@@ -40,6 +40,14 @@ class ModelExchangeMaster(Master):
 
     fmu_class = FMU2Model
 
+    def __init__(self, scenario, fmi=None):
+        super().__init__(scenario, fmi)
+        fmi3 = [name for name, model in self.models.items() if model.fmi_version == 3]
+        if fmi3:
+            self.close()
+            raise ValueError(f"--interface model-exchange runs FMI 2.0 FMUs only ({', '.join(fmi3)}: FMI 3.0): "
+                             "use --interface co-simulation or --fmi 2.")
+
     def run(self, step_size=None, stop_time=None, parameters=None, ordering=None,
             record_interval=None, progress=None, solver="cvode", rtol=DEFAULT_RTOL):
         """Integrate from the scenario's start time to `stop_time`; the options are those of
