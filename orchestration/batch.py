@@ -138,6 +138,7 @@ class RunOptions:
     coupling: str | None = None     # co-simulation: one of interfaces.COUPLINGS; None: hold
     tolerance: float | None = None  # co-simulation: the FMUs' relative tolerance; None: none
     engine: str = "master"          # co-simulation: one of interfaces.ENGINES
+    fmi: int | None = None          # the edition of the project's FMUs (Master's fmi)
 
     def as_dict(self):
         """The keyword arguments of the master's run()."""
@@ -156,8 +157,8 @@ class RunOptions:
         if self.engine not in ENGINES:
             raise ValueError(f"engine {self.engine!r} is not one of {', '.join(ENGINES)}.")
         if self.interface == "model-exchange":
-            return ModelExchangeMaster(scenario)
-        return LoopMaster(scenario) if self.engine == "loop" else Master(scenario)
+            return ModelExchangeMaster(scenario, fmi=self.fmi)
+        return (LoopMaster if self.engine == "loop" else Master)(scenario, fmi=self.fmi)
 
 
 @dataclass
@@ -648,6 +649,8 @@ def run_batch(scenario, specs, options=None, workers=None, scheduler=None, progr
     how, n_workers, remaining = "serially (workers = 0)", 0, specs
     with options.master(scenario) as master:
         check_names(master, parameter_names)
+        if options.interface == "co-simulation":
+            master.check_coupling(options.coupling or "hold")
         try:
             if serial and workers is None and specs:
                 first = _time.perf_counter()

@@ -27,7 +27,7 @@ from pathlib import Path
 
 from .arguments import (check_experiment, counting_number, natural_number, parsed_by,
                         positive_float)
-from .interfaces import COUPLINGS, DEFAULT_RTOL, ENGINES, INTERFACES, SOLVERS
+from .interfaces import COUPLINGS, DEFAULT_RTOL, ENGINES, FMI_VERSIONS, INTERFACES, SOLVERS
 from .scenario import ORDERINGS
 
 EXIT_INTERRUPTED = 130
@@ -94,7 +94,7 @@ def add_batch_commands(subparsers):
 
 
 def add_interface_options(parser):
-    """--interface, --solver, --rtol: of run, sweep and montecarlo."""
+    """--interface, --solver, --rtol, --fmi: of run, sweep and montecarlo."""
     parser.add_argument("--interface", choices=INTERFACES, default="co-simulation",
                         help="co-simulation (the default: fixed communication steps, torque held) "
                              "or model-exchange (the FMUs' states integrated as one continuous "
@@ -103,6 +103,10 @@ def add_interface_options(parser):
                         help="model exchange: CVode (the default) or a scipy solve_ivp method")
     parser.add_argument("--rtol", type=positive_float, default=DEFAULT_RTOL, metavar="R",
                         help=f"model exchange: the solver's relative tolerance (default {DEFAULT_RTOL:g})")
+    parser.add_argument("--fmi", type=int, choices=FMI_VERSIONS, metavar="2|3",
+                        help="the edition of the project's FMUs the scenario runs: FMI 2.0 (fmus/) or "
+                             "3.0 (fmus/fmi3/; co-simulation, --coupling hold under --engine master); "
+                             "default: the scenario's own FMUs as they are, else 2")
 
 
 def add_coupling_options(parser, batch):
@@ -128,7 +132,7 @@ def add_coupling_options(parser, batch):
 
 def interface_arguments(arguments):
     """The run() keywords of --interface, --solver, --rtol, or of --coupling and --tolerance
-    for co-simulation."""
+    for co-simulation (--fmi goes to the master: master_arguments)."""
     if arguments.interface == "co-simulation":
         return {"coupling": arguments.coupling or "hold", "tolerance": arguments.tolerance}
     return {"solver": arguments.solver, "rtol": arguments.rtol}
@@ -137,6 +141,11 @@ def interface_arguments(arguments):
 def engine_arguments(arguments):
     """The engine of --engine for co-simulation (none for model exchange), auto resolved."""
     return {"engine": arguments.engine} if arguments.interface == "co-simulation" else {}
+
+
+def master_arguments(arguments):
+    """The keywords of --fmi for a master's constructor."""
+    return {"fmi": arguments.fmi}
 
 
 def _resolve_engine(arguments, scenario):
@@ -214,14 +223,15 @@ def _run(arguments, command, specs, described, scenario=None):
 
     scenario = scenario or load_scenario(arguments.scenario)
     check_experiment(scenario, arguments.step, arguments.stop)
-    with Master(scenario) as master:
+    _resolve_engine(arguments, scenario)
+    with Master(scenario, **master_arguments(arguments)) as master:
+        fmi = master.fmi_version
         for warning in unmatched_law_targets(master, specs):
             print(f"warning: {warning}", file=sys.stderr)
-    _resolve_engine(arguments, scenario)
     options = RunOptions(step_size=arguments.step, stop_time=arguments.stop,
                          ordering=arguments.ordering, record_interval=arguments.record_interval,
                          interface=arguments.interface, **interface_arguments(arguments),
-                         **engine_arguments(arguments))
+                         **engine_arguments(arguments), **master_arguments(arguments))
     out = arguments.out or Path("results") / f"{scenario.name}-{command}"
     reporter = Progress(arguments.progress, f"{scenario.name} {command}", len(specs))
     try:
@@ -242,7 +252,7 @@ def _run(arguments, command, specs, described, scenario=None):
         "set": arguments.set, "step": arguments.step, "stop": arguments.stop,
         "ordering": arguments.ordering, "record_interval": arguments.record_interval,
         "interface": arguments.interface, **interface_arguments(arguments),
-        **engine_arguments(arguments),
+        **engine_arguments(arguments), "fmi": fmi,
         "runs_planned": batch.runs, "runs_done": len(batch.rows), "counts": counts,
         "interrupted": batch.interrupted, "wall_time_s": round(batch.wall_time, 3),
         "workers": batch.workers, "scheduler": arguments.scheduler,
@@ -261,6 +271,7 @@ def _run(arguments, command, specs, described, scenario=None):
 
     rate = len(batch.rows) / batch.wall_time if batch.wall_time > 0 else math.inf
     engine = f", engine {arguments.engine}" if arguments.interface == "co-simulation" else ""
+    engine += f", FMI {fmi}"
     print(f"{scenario.name} {command}: {len(batch.rows)} of {batch.runs} runs "
           f"({', '.join(f'{counts[s]} {s}' for s in STATUSES)}) in {batch.wall_time:.2f} s "
           f"{batch.how}{engine} ({rate:.3g} runs/s)")

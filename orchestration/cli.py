@@ -19,7 +19,8 @@ from pathlib import Path
 
 from .arguments import (UsageError, attach_negative_values, check_experiment, counting_number,
                         positive_float)
-from .batch_cli import add_batch_commands, add_coupling_options, add_interface_options, interface_arguments
+from .batch_cli import (add_batch_commands, add_coupling_options, add_interface_options, interface_arguments,
+                        master_arguments)
 from .scenario import ORDERINGS, scenario_description, scenario_names
 
 EXIT_FAILED = 1         # nothing written: bad parameters or FMUs, or a failed comparison
@@ -155,7 +156,7 @@ def _run(arguments):
         from .model_exchange import ModelExchangeMaster as Master  # noqa: N814
     elif arguments.engine == "loop":
         from .loop_engine import LoopMaster as Master  # noqa: N814
-    with Master(scenario) as master:
+    with Master(scenario, **master_arguments(arguments)) as master:
         bar, progress = None, None
         if sys.stderr.isatty():     # a progress bar on a terminal only
             from tqdm import tqdm
@@ -187,7 +188,7 @@ def _run(arguments):
     csv = arguments.out / f"{scenario.name}.csv"
     write_csv(csv, result.values)
     coupling = (f", coupling {result.coupling}, engine {result.engine}"
-                if result.interface == "co-simulation" else "")
+                if result.interface == "co-simulation" else "") + f", FMI {result.fmi}"
     print(f"{scenario.name}: {len(result.values)} rows, H = {result.step_size:g} s, "
           f"{result.ordering}{coupling}, in {elapsed:.2f} s of wall time")
     if stop is not None:
