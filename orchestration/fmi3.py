@@ -68,14 +68,14 @@ def scalar_variables(description):
 
 
 class Instance3(_Instance):
-    """One FMI 3.0 co-simulation instance, kept for the Master's life: the _Instance of an
-    FMU3Slave (its log comes straight to the instance's message list: FMI 3.0's logger
+    """One FMI 3.0 instance, kept for the Master's life: the _Instance of an FMU3Slave
+    (FMU3Model for model exchange; its log comes straight to the instance's message list: FMI 3.0's logger
     gets formatted messages), parameters set as whole arrays, the experiment given to
     fmi3EnterInitializationMode."""
 
     standard = "fmi3"
 
-    def __init__(self, name, model):
+    def __init__(self, name, model, fmu_class=FMU3Slave):
         self.name = name
         self.model = model
         self.messages = []
@@ -83,7 +83,7 @@ class Instance3(_Instance):
         self.initialized = False
         self.experiment = None      # (tolerance, start time, stop time) of the run
         self.seeds = []             # the calls that fill the loop's set stagings from the FMU
-        self.slave = FMU3Slave(guid=model.description.guid, unzipDirectory=model.unzipdir,
+        self.slave = fmu_class(guid=model.description.guid, unzipDirectory=model.unzipdir,
                                modelIdentifier=model.description.coSimulation.modelIdentifier,
                                instanceName=name)
         self.key = id(self)
@@ -105,7 +105,7 @@ class Instance3(_Instance):
         try:
             self.slave.instantiate(logMessage=self._log)
         except Exception:
-            raise SetupError(f"{self.name}: fmi3InstantiateCoSimulation failed for {self.model.path}"
+            raise SetupError(f"{self.name}: fmi3Instantiate failed for {self.model.path}"
                              + _log_of(self.name, self.messages)) from None
         self.component.value = self.slave.component
         self.worst_status = 0

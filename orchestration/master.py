@@ -189,6 +189,22 @@ class Model:
             self.variables, self.elements = {v.name: v for v in self.description.modelVariables}, {}
         self.unzipdir = extract(str(path))
 
+    @property
+    def state_count(self):
+        """The number of continuous states (of model exchange)."""
+        return sum(self._size(d.variable) for d in self.description.derivatives)
+
+    @property
+    def event_indicator_count(self):
+        """The number of event indicators (of model exchange)."""
+        if self.fmi_version == 2:
+            return self.description.numberOfEventIndicators
+        return sum(self._size(e.variable) for e in self.description.eventIndicators)
+
+    @staticmethod
+    def _size(variable):
+        return math.prod(variable.shape or ())
+
     def real_outputs(self):
         """The Real outputs, in the model description's order."""
         return [v for v in self.variables.values() if v.causality == "output" and v.type == "Real"]

@@ -1,4 +1,4 @@
-"""The scenario's FMUs as one continuous system under FMI 2.0 model exchange.
+"""The scenario's FMUs as one continuous system under FMI 2.0 or 3.0 model exchange.
 
 The FMUs are instantiated for model exchange and initialized as the co-simulation master
 does (parameters, the Gauss–Seidel exchange in initialization mode). Then one solver
@@ -19,17 +19,22 @@ gammaMax or qNormMax) ends the run: SimulationStopped, with the result up to tha
 Results are those of the co-simulation master (master.Result, the same columns), recorded
 at every record_interval-th point of the step_size grid (and at the end) by the same
 calls: exchange, then every Real output.
+
+FMI 3.0 FMUs (FMU3Model, orchestration/fmi3.py) are the same system: their functions of
+the same names (fmi3SetTime, fmi3GetContinuousStateDerivatives, …), and for
+fmi2NewDiscreteStates fmi3UpdateDiscreteStates (_Functions).
 """
 
 import ctypes
-from ctypes import POINTER, byref, c_double, c_int, c_size_t, c_void_p
+from ctypes import byref, c_bool, c_double, c_int, c_size_t
 
 import numpy as np
 from fmpy.fmi2 import FMU2Model, fmi2Discard, fmi2Error, fmi2EventInfo, fmi2Warning
+from fmpy.fmi3 import FMU3Model
 from scipy.integrate import solve_ivp
 
 from .interfaces import DEFAULT_RTOL, SOLVERS
-from .master import PROGRESS_UPDATES, Master
+from .master import PROGRESS_UPDATES, Master, buffer_pointer
 
 CONTINUE, RETRY, FAIL = 0, 1, -1     # what a failed evaluation tells the solver
 
@@ -40,13 +45,11 @@ class ModelExchangeMaster(Master):
 
     fmu_class = FMU2Model
 
-    def __init__(self, scenario, fmi=None):
-        super().__init__(scenario, fmi)
-        fmi3 = [name for name, model in self.models.items() if model.fmi_version == 3]
-        if fmi3:
-            self.close()
-            raise ValueError(f"--interface model-exchange runs FMI 2.0 FMUs only ({', '.join(fmi3)}: FMI 3.0): "
-                             "use --interface co-simulation or --fmi 2.")
+    def _new_instance(self, name, model):
+        if model.fmi_version == 3:
+            from .fmi3 import Instance3  # noqa: PLC0415 (it imports master, which imports this module)
+            return Instance3(name, model, FMU3Model)
+        return super()._new_instance(name, model)
 
     def run(self, step_size=None, stop_time=None, parameters=None, ordering=None,
             record_interval=None, progress=None, solver="cvode", rtol=DEFAULT_RTOL):
@@ -99,8 +102,7 @@ class _System:
         self.time = loop.time               # c_double, also the recorder's
         self.instances = instances
         self.failure = None
-        counts = [(len(i.model.description.derivatives), i.model.description.numberOfEventIndicators)
-                  for i in instances]
+        counts = [(i.model.state_count, i.model.event_indicator_count) for i in instances]
         self.nx = sum(n for n, _ in counts)
         self.nz = sum(m for _, m in counts)
         if self.nx == 0:
@@ -110,23 +112,23 @@ class _System:
         self.set_times, self.set_states, self.get_states, self.get_derivatives = [], [], [], []
         self.get_indicators, self.get_nominals = [], []
         x_offset = z_offset = 0
-        for instance, (n, m) in zip(instances, counts):
-            dll, c = instance.slave.dll, instance.component
-            self.set_times.append((dll.fmi2SetTime, (c, self.time), instance))
+        self.functions = [_Functions(instance) for instance in instances]
+        for f, (n, m) in zip(self.functions, counts):
+            instance, c = f.instance, f.instance.component
+            self.set_times.append((f.set_time, (c, self.time), instance))
             if n:
-                x, dx, nominal = (_pointer(array, x_offset) for array in (self.x, self.dx, self.nominals))
-                self.set_states.append((dll.fmi2SetContinuousStates, (c, x, c_size_t(n)), instance))
-                self.get_states.append((dll.fmi2GetContinuousStates, (c, x, c_size_t(n)), instance))
-                self.get_derivatives.append((dll.fmi2GetDerivatives, (c, dx, c_size_t(n)), instance))
-                self.get_nominals.append((dll.fmi2GetNominalsOfContinuousStates, (c, nominal, c_size_t(n)),
-                                          instance))
+                x, dx, nominal = (buffer_pointer(array, x_offset) for array in (self.x, self.dx, self.nominals))
+                self.set_states.append((f.set_states, (c, x, c_size_t(n)), instance))
+                self.get_states.append((f.get_states, (c, x, c_size_t(n)), instance))
+                self.get_derivatives.append((f.get_derivatives, (c, dx, c_size_t(n)), instance))
+                self.get_nominals.append((f.get_nominals, (c, nominal, c_size_t(n)), instance))
             if m:
-                self.get_indicators.append((dll.fmi2GetEventIndicators,
-                                            (c, _pointer(self.z, z_offset), c_size_t(m)), instance))
+                self.get_indicators.append((f.get_indicators, (c, buffer_pointer(self.z, z_offset), c_size_t(m)),
+                                            instance))
             x_offset += n
             z_offset += m
         self.needs_completed_step = [
-            i for i in instances if i.model.description.modelExchange.needsCompletedIntegratorStep]
+            f for f in self.functions if f.instance.model.description.modelExchange.needsCompletedIntegratorStep]
 
     def _calls(self, calls):
         """Run (function, arguments, instance) calls: CONTINUE, or after a failure RETRY
@@ -174,49 +176,77 @@ class _System:
 
     def completed_step(self):
         """fmi2CompletedIntegratorStep of the FMUs that need it: True when one asks for an event."""
-        event, terminate = c_int(0), c_int(0)
         asked = False
-        for instance in self.needs_completed_step:
-            function = instance.slave.dll.fmi2CompletedIntegratorStep
-            if self._calls([(function, (instance.component, c_int(1), byref(event), byref(terminate)),
-                             instance)]) != CONTINUE:
+        for f in self.needs_completed_step:
+            if self._calls([f.completed_step]) != CONTINUE:
                 return True
-            asked = asked or bool(event.value) or bool(terminate.value)
+            asked = asked or f.asks_for_event()
         return asked
 
     def event(self, time):
         """Event mode at (time, x) for every FMU, fmi2NewDiscreteStates until none needs
         another iteration, continuous-time mode; x the states after it. False when an FMU
         ends the run (terminateSimulation, noted as the failure) or a call fails."""
-        entering = [(i.slave.dll.fmi2EnterEventMode, (i.component,), i) for i in self.instances]
+        entering = [(f.enter_event_mode, (f.instance.component,), f.instance) for f in self.functions]
         return self._at(time) == CONTINUE and self._calls(entering) == CONTINUE and self._discrete_iteration(time)
 
     def _discrete_iteration(self, time):
         """In event mode: fmi2NewDiscreteStates of every FMU, the exchange, again until no
         FMU needs another iteration; then continuous-time mode and x the states."""
-        info = fmi2EventInfo()
-        discrete = [(i.slave.dll.fmi2NewDiscreteStates, (i.component, byref(info)), i) for i in self.instances]
-        leaving = [(i.slave.dll.fmi2EnterContinuousTimeMode, (i.component,), i) for i in self.instances]
+        leaving = [(f.enter_continuous_time_mode, (f.instance.component,), f.instance) for f in self.functions]
         again = True
         while again:
             again = False
-            for call in discrete:
-                if self._calls([call]) != CONTINUE:
+            for f in self.functions:
+                if self._calls([f.update_discrete_states]) != CONTINUE:
                     return False
-                if info.terminateSimulation:
-                    instance = call[2]
-                    self.failure = instance.failed("fmi2NewDiscreteStates (terminateSimulation)", fmi2Warning,
-                                                   time)
+                needed, terminated = f.discrete_flags()
+                if terminated:
+                    self.failure = f.instance.failed(f"{f.update_discrete_states[0].__name__} "
+                                                     "(terminateSimulation)", fmi2Warning, time)
                     return False
-                again = again or bool(info.newDiscreteStatesNeeded)
+                again = again or needed
             if self._calls(self.loop.gauss_seidel) != CONTINUE:
                 return False
         return self._calls(leaving) == CONTINUE and self._calls(self.get_states) == CONTINUE
 
 
-def _pointer(array, offset):
-    """A double* to array[offset:] (the array must outlive it)."""
-    return ctypes.cast(c_void_p(array.ctypes.data + offset * array.itemsize), POINTER(c_double))
+class _Functions:
+    """The model-exchange functions of an instance (of its standard, fmi2 or fmi3) that the
+    system calls, with the outputs of those that report flags made once."""
+
+    def __init__(self, instance):
+        self.instance = instance
+        dll, c, standard = instance.slave.dll, instance.component, instance.standard
+        names = {"set_time": "SetTime", "set_states": "SetContinuousStates", "get_states": "GetContinuousStates",
+                 "get_nominals": "GetNominalsOfContinuousStates", "get_indicators": "GetEventIndicators",
+                 "enter_event_mode": "EnterEventMode", "enter_continuous_time_mode": "EnterContinuousTimeMode",
+                 "get_derivatives": "GetDerivatives" if standard == "fmi2" else "GetContinuousStateDerivatives"}
+        for attribute, name in names.items():
+            setattr(self, attribute, dll[standard + name])
+        boolean = c_int if standard == "fmi2" else c_bool
+        self.event, self.terminate = boolean(), boolean()
+        self.completed_step = (dll[standard + "CompletedIntegratorStep"],
+                               (c, boolean(1), byref(self.event), byref(self.terminate)), instance)
+        if standard == "fmi2":
+            self.info = fmi2EventInfo()
+            self.update_discrete_states = (dll.fmi2NewDiscreteStates, (c, byref(self.info)), instance)
+        else:
+            # discreteStatesNeedUpdate, terminateSimulation, nominalsOfContinuousStatesChanged,
+            # valuesOfContinuousStatesChanged, nextEventTimeDefined; nextEventTime
+            self.flags, self.next_event_time = [c_bool() for _ in range(5)], c_double()
+            self.update_discrete_states = (dll.fmi3UpdateDiscreteStates,
+                                           (c, *map(byref, self.flags), byref(self.next_event_time)), instance)
+
+    def asks_for_event(self):
+        """After completed_step: whether the FMU asks for event mode or the end."""
+        return bool(self.event.value) or bool(self.terminate.value)
+
+    def discrete_flags(self):
+        """After update_discrete_states: (another iteration needed, terminateSimulation)."""
+        if self.instance.standard == "fmi2":
+            return bool(self.info.newDiscreteStatesNeeded), bool(self.info.terminateSimulation)
+        return bool(self.flags[0].value), bool(self.flags[1].value)
 
 
 class _Recording:

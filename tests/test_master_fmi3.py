@@ -1,5 +1,6 @@
 """The master with the FMI 3.0 editions (fmus/fmi3/, orchestration/fmi3.py): the same runs
-as with the 2.0 editions, to 1e-12 in every column and row of every shipped scenario; the
+as with the 2.0 editions, to 1e-12 in every column and row of every shipped scenario, in
+co-simulation and in model exchange; the
 same stop on a singular attitude; the refusals of what FMI 3.0 co-simulation has no
 means for; a scenario whose .ssd sources the 3.0 FMUs itself (its connections in any
 order, an input element left unconnected); --fmi on the command line and in a batch."""
@@ -25,9 +26,12 @@ SSD_NAMESPACE = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 
 
 def run(name, fmi, **options):
-    """(the values, the SimulationStopped or None) of a run of every communication point."""
+    """(the values, the SimulationStopped or None) of a run recording every communication
+    point (model exchange: the scenario's recorded points, where the solver stops)."""
+    if options.get("interface") != "model-exchange":
+        options.setdefault("record_interval", 1)
     try:
-        return simulate(name, fmi=fmi, record_interval=1, **options).values, None
+        return simulate(name, fmi=fmi, **options).values, None
     except SimulationStopped as stopped:
         return stopped.result.values, stopped
 
@@ -101,12 +105,26 @@ def test_the_fmi3_attitude_loop_couples_inside_as_fmi2(coupling):
     assert largest_difference(values2, values3) <= TOLERANCE
 
 
-def test_model_exchange_refuses_fmi3(tmp_path, capsys):
-    with pytest.raises(ValueError, match="model-exchange runs FMI 2.0 FMUs only"):
-        simulate("problem1-euler", interface="model-exchange", fmi=3)
-    assert main(["run", "problem1-euler", "--fmi", "3", "--interface", "model-exchange",
-                 "--out", str(tmp_path)]) == EXIT_FAILED
-    assert "--fmi 2" in capsys.readouterr().err
+@pytest.mark.parametrize("name", scenario_names())
+def test_fmi3_model_exchange_runs_every_shipped_scenario_as_fmi2(name):
+    values2, stopped2 = run(name, 2, interface="model-exchange")
+    values3, stopped3 = run(name, 3, interface="model-exchange")
+    difference = largest_difference(values2, values3)
+    print(f"{name} (model exchange, CVode): {len(values2)} rows, largest |FMI 3.0 - FMI 2.0| = {difference:.3g}")
+    assert difference <= TOLERANCE
+    assert (stopped2 is None) == (stopped3 is None)
+    if stopped3 is not None:
+        assert stopped3.reason == stopped2.reason.replace("fmi2NewDiscreteStates", "fmi3UpdateDiscreteStates") \
+            .replace("fmi2", "fmi3")
+
+
+def test_fmi3_model_exchange_under_a_scipy_solver_and_the_cli(tmp_path, capsys):
+    values2, _ = run("problem2-mrp", 2, interface="model-exchange", solver="DOP853", stop_time=200.0)
+    values3, _ = run("problem2-mrp", 3, interface="model-exchange", solver="DOP853", stop_time=200.0)
+    assert largest_difference(values2, values3) <= TOLERANCE
+    assert main(["run", "problem1-euler", "--fmi", "3", "--interface", "model-exchange", "--stop", "100",
+                 "--no-plots", "--out", str(tmp_path)]) == 0
+    assert "FMI 3.0" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("value", ["4", "three"])
