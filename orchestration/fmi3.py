@@ -20,15 +20,15 @@ lastSuccessfulTime …) as ctypes objects made once.
 
 import itertools
 import math
-from ctypes import byref, c_bool, c_double, c_size_t, c_void_p
+from ctypes import byref, c_bool, c_double, c_size_t
 from dataclasses import dataclass
 
 import numpy as np
 from attrs import evolve
 from fmpy.fmi3 import FMU3Slave, fmi3ValueReference
 
-from .master import (_MESSAGE_LISTS, LogMessage, ParameterError, SetupError, _Instance, _log_of, buffer_pointer,
-                     fmi2Error, fmi2Fatal)
+from .master import (LogMessage, ParameterError, SetupError, _boolean, _Instance, _log_of, buffer_pointer,
+                     fmi2Error)
 
 TYPES = {"Float64": "Real", "Int32": "Integer", "Int64": "Integer", "Enumeration": "Enumeration",
          "Boolean": "Boolean"}
@@ -69,58 +69,32 @@ def scalar_variables(description):
 
 class Instance3(_Instance):
     """One FMI 3.0 instance, kept for the Master's life: the _Instance of an FMU3Slave
-    (FMU3Model for model exchange; its log comes straight to the instance's message list: FMI 3.0's logger
-    gets formatted messages), parameters set as whole arrays, the experiment given to
-    fmi3EnterInitializationMode."""
+    (FMU3Model for model exchange), its log straight to the instance's message list (FMI
+    3.0's logger gets formatted messages), parameters set as whole arrays, the experiment
+    given to fmi3EnterInitializationMode."""
 
     standard = "fmi3"
 
     def __init__(self, name, model, fmu_class=FMU3Slave):
-        self.name = name
-        self.model = model
-        self.messages = []
-        self.worst_status = 0
-        self.initialized = False
+        super().__init__(name, model, fmu_class)
+
+    def _prepare(self):
+        """The logger and the loop's functions (see _Instance._prepare)."""
+        self.instantiate_arguments = {"logMessage": self._log}
         self.experiment = None      # (tolerance, start time, stop time) of the run
         self.seeds = []             # the calls that fill the loop's set stagings from the FMU
-        self.slave = fmu_class(guid=model.description.guid, unzipDirectory=model.unzipdir,
-                               modelIdentifier=model.description.coSimulation.modelIdentifier,
-                               instanceName=name)
-        self.key = id(self)
         dll = self.slave.dll
         self.get_float64, self.set_float64, self.do_step = (
             dll[function] for function in ("fmi3GetFloat64", "fmi3SetFloat64", "fmi3DoStep"))
         # fmi3DoStep's outputs, read by nobody in the loop: a failed step is its status
         self.flags = [c_bool() for _ in range(3)]       # eventHandlingNeeded, terminateSimulation, earlyReturn
         self.last_successful_time = c_double()
-        self.component = c_void_p()
 
     def _log(self, environment, status, category, message):
         self.messages.append(LogMessage(
             instance=self.name, status=status,
             category=category.decode(errors="replace") if category else "",
             message=message.decode(errors="replace") if message else "", standard=self.standard))
-
-    def _instantiate(self):
-        try:
-            self.slave.instantiate(logMessage=self._log)
-        except Exception:
-            raise SetupError(f"{self.name}: fmi3Instantiate failed for {self.model.path}"
-                             + _log_of(self.name, self.messages)) from None
-        self.component.value = self.slave.component
-        self.worst_status = 0
-
-    def _reset(self):
-        """fmi3Reset; when the FMU refuses it, the instance is freed and instantiated again."""
-        status = self.slave.dll.fmi3Reset(self.component)
-        if status >= fmi2Fatal:
-            self.worst_status = status
-            raise SetupError(f"{self.name}: fmi3Reset returned fmi3Fatal" + _log_of(self.name, self.messages))
-        if status >= fmi2Error:
-            self.slave.dll.fmi3FreeInstance(self.component)
-            self.component.value = None
-            self._instantiate()
-        self.worst_status = 0
 
     def setup(self, start_time, stop_time, parameters, tolerance=None):
         """Keep the experiment for fmi3EnterInitializationMode and set the parameters
@@ -138,20 +112,20 @@ class Instance3(_Instance):
         try:
             for array, values in arrays.values():
                 self._set(array, values)
-        except SetupError as error:
+        except SetupError:
             self._reset()
             for array, values in arrays.values():
                 try:
                     self._set(array, values)
-                except SetupError:
-                    raise ParameterError(f"{self.name}.{array.name} = {values!r} refused: {error}") from None
+                except SetupError as refused:
+                    raise ParameterError(f"{self.name}.{array.name} = {values!r} refused: {refused}") from None
 
     def _names_of(self, array):
         return [name for name, element in self.model.elements.items() if element.array is array]
 
     def _set(self, array, values):
-        python_type = {"Float64": float, "Boolean": bool}.get(array.type, int)
-        self.call(SETTERS[array.type], [array.valueReference], [python_type(v) for v in values])
+        as_type = {"Float64": float, "Boolean": _boolean}.get(array.type, int)   # a value or a start text
+        self.call(SETTERS[array.type], [array.valueReference], [as_type(v) for v in values])
 
     def enter_initialization_mode(self):
         """fmi3EnterInitializationMode with the experiment of setup(), then the loop's set
@@ -177,11 +151,6 @@ class Instance3(_Instance):
     def set_calls(self, variables, buffer, offset):
         """fmi3SetFloat64 of the arrays of `variables` (Real elements), from buffer[offset:]."""
         return self._moves(self.set_float64, variables, buffer, offset, getting=False)
-
-    def rate_get_call(self, variables, buffer, offset):
-        raise ValueError(f"{self.name}: FMI 3.0 co-simulation has no input derivatives")
-
-    rate_set_call = rate_get_call
 
     def step_call(self, time, step_size):
         """The loop's fmi3DoStep from `time` over `step_size` (the loop's c_doubles)."""
@@ -213,22 +182,6 @@ class Instance3(_Instance):
             return [move, (transfer.gather, (), None)]
         self.seeds.append(call(self.get_float64, buffer_pointer(staging, 0)))
         return [(transfer.scatter, (), None), move]
-
-    def end_run(self):
-        """fmi3Terminate when the run initialized the instance and its state allows it (not
-        after fmi3Error or fmi3Fatal); the instance stays for the next run."""
-        if self.initialized and self.worst_status < fmi2Error:
-            self.worst_status = max(self.worst_status, self.slave.dll.fmi3Terminate(self.component))
-        self.initialized = False
-
-    def release(self):
-        """Forget the log route, free the instance (unless after fmi3Fatal) and unload the
-        library."""
-        _MESSAGE_LISTS.pop(self.key, None)
-        if self.component.value is not None and self.worst_status < fmi2Fatal:
-            self.slave.dll.fmi3FreeInstance(self.component)
-        self.component.value = None
-        self.slave.freeLibrary()
 
 
 class _Transfer:

@@ -660,20 +660,25 @@ class _Instance:
                                modelIdentifier=model.description.coSimulation.modelIdentifier,
                                instanceName=name)
         self.key = id(self)
+        # NULL until instantiated; set in place, so that the loop's arguments follow it
+        self.component = c_void_p()
+        self._prepare()
+
+    def _prepare(self):
+        """The callbacks (the log routed by componentEnvironment) and the loop's functions:
+        the library's, as new function objects without fmpy's argtypes (restype c_int),
+        called with ctypes arguments of the exact C types."""
         self.callbacks = fmi2CallbackFunctions()
         self.callbacks.logger = _LOGGER
         self.callbacks.allocateMemory = _ALLOCATE
         self.callbacks.freeMemory = _FREE
         self.callbacks.componentEnvironment = self.key
         addLoggerProxy(byref(self.callbacks))
-        # the loop's functions: the library's, as new function objects without fmpy's
-        # argtypes (restype c_int), called with ctypes arguments of the exact C types
+        self.instantiate_arguments = {"callbacks": self.callbacks}
         dll = self.slave.dll
         self.get_real, self.set_real, self.do_step, self.get_derivatives, self.set_derivatives = (
             dll[function] for function in ("fmi2GetReal", "fmi2SetReal", "fmi2DoStep",
                                            "fmi2GetRealOutputDerivatives", "fmi2SetRealInputDerivatives"))
-        # NULL until instantiated; set in place, so that the loop's arguments follow it
-        self.component = c_void_p()
 
     standard = "fmi2"
 
@@ -694,23 +699,24 @@ class _Instance:
 
     def _instantiate(self):
         try:
-            self.slave.instantiate(callbacks=self.callbacks)
+            self.slave.instantiate(**self.instantiate_arguments)
         except Exception:
-            raise SetupError(f"{self.name}: fmi2Instantiate failed for {self.model.path}"
+            raise SetupError(f"{self.name}: {self.standard}Instantiate failed for {self.model.path}"
                              + _log_of(self.name, self.messages)) from None
         self.component.value = self.slave.component
         self.worst_status = 0
 
     def _reset(self):
-        """fmi2Reset, which the standard allows in every state but after fmi2Fatal; when the
-        FMU refuses it, the instance is freed and instantiated again."""
-        status = self.slave.dll.fmi2Reset(self.component)
+        """fmi2Reset (fmi3Reset), which the standard allows in every state but after
+        fmi2Fatal; when the FMU refuses it, the instance is freed and instantiated again."""
+        function = self.standard + "Reset"
+        status = self.slave.dll[function](self.component)
         if status >= fmi2Fatal:
             self.worst_status = status
-            raise SetupError(f"{self.name}: fmi2Reset returned {STATUS_NAMES[status]}"
+            raise SetupError(f"{self.name}: {function} returned {status_name(function, status)}"
                              + _log_of(self.name, self.messages))
         if status > fmi2Warning:
-            self.slave.dll.fmi2FreeInstance(self.component)
+            self.slave.dll[self.standard + "FreeInstance"](self.component)
             self.component.value = None
             self._instantiate()
         self.worst_status = 0
@@ -802,11 +808,11 @@ class _Instance:
         return self.component, references, c_size_t(n), pointer
 
     def end_run(self):
-        """fmi2Terminate when the run initialized the instance and its state allows it (not
-        after fmi2Error or fmi2Fatal); the instance stays for the next run."""
+        """fmi2Terminate (fmi3Terminate) when the run initialized the instance and its state
+        allows it (not after an error or fatal status); the instance stays for the next run."""
         if self.initialized and self.worst_status < fmi2Error:
             self.worst_status = max(self.worst_status,
-                                    self.slave.dll.fmi2Terminate(self.component))
+                                    self.slave.dll[self.standard + "Terminate"](self.component))
         self.initialized = False
 
     def release(self):
@@ -814,7 +820,7 @@ class _Instance:
         library."""
         _MESSAGE_LISTS.pop(self.key, None)
         if self.component.value is not None and self.worst_status < fmi2Fatal:
-            self.slave.dll.fmi2FreeInstance(self.component)
+            self.slave.dll[self.standard + "FreeInstance"](self.component)
         self.component.value = None
         self.slave.freeLibrary()
 

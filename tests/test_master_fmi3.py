@@ -5,6 +5,7 @@ same stop on a singular attitude; the refusals of what FMI 3.0 co-simulation has
 means for; a scenario whose .ssd sources the 3.0 FMUs itself (its connections in any
 order, an input element left unconnected); --fmi on the command line and in a batch."""
 import json
+import math
 import re
 import shutil
 import xml.etree.ElementTree as ET
@@ -17,7 +18,7 @@ from orchestration import SimulationStopped, simulate
 from orchestration.batch import RunOptions, read_rows, run_batch, sweep_specs
 from orchestration.cli import EXIT_FAILED, EXIT_STOPPED, EXIT_USAGE, main
 from orchestration.fmus import MODELS, fmu_path
-from orchestration.master import Master
+from orchestration.master import Master, ParameterError, SetupError
 from orchestration.metrics import summarize
 from orchestration.scenario import SCENARIOS_DIR, load_scenario, scenario_names
 
@@ -212,3 +213,49 @@ def test_the_loop_is_built_once_and_allocation_free_for_fmi3():
         calls = [id(arguments) for _, arguments, _ in loop.record_and_step]
         master.run(stop_time=1.0)
         assert [id(arguments) for _, arguments, _ in loop.record_and_step] == calls
+
+
+@pytest.mark.parametrize("overrides, named", [
+    ({"controller.taux": 1.0}, "controller.taux"),
+    ({"plant.J[4,1]": 1.0}, r"plant.J\[4,1\]"),            # past the array
+    ({"plant.J": 1.0}, "plant.J"),                          # the array: its elements are the names
+    ({"plant.gravityGradient": "maybe"}, "plant.gravityGradient"),
+    ({"plant.parameterization": "Euler"}, "plant.parameterization"),
+    ({"plant.Phi[1]": 0.1}, r"plant.Phi\[1\]"),            # an output
+])
+def test_a_bad_fmi3_parameter_fails_before_the_run(overrides, named):
+    with Master("problem1-euler", fmi=3) as master, pytest.raises(ParameterError, match=named):
+        master.run(parameters=overrides, stop_time=1.0)
+
+
+def test_fmi3_parameters_reach_their_array_elements():
+    given = {"plant.J[2,3]": 11.0, "plant.J[3,2]": 11.0, "plant.gravityGradient": False,
+             "plant.referenceFrame": "inertial", "controller.tau": 7.0, "plant.omega_start[3]": 0.002}
+    with Master("problem1-euler", fmi=3) as master:
+        master.run(parameters=given, stop_time=1.0)
+        read = master.read("plant", ["J[2,3]", "J[3,2]", "J[1,1]", "gravityGradient", "referenceFrame",
+                                     "omega_start[3]", "omega_start[1]"])
+        scenario = {p: float(v.value) for p, v in load_scenario("problem1-euler").component("plant").parameters.items()
+                    if p in ("J[1,1]", "omega_start[1]")}
+    assert read == {"J[2,3]": 11.0, "J[3,2]": 11.0, "J[1,1]": scenario["J[1,1]"], "gravityGradient": False,
+                    "referenceFrame": 2, "omega_start[3]": 0.002,
+                    "omega_start[1]": scenario.get("omega_start[1]", 0.0)}
+
+
+def test_an_array_the_fmu_refuses_when_set_is_named():
+    """As for 2.0 (tests/test_master.py): the arrays set one by one after a refused call,
+    which names the refused array (a NaN slipped past the master's checks)."""
+    with Master("problem1-euler", fmi=3) as master:
+        master.run(stop_time=0.1)
+        plant = master._instances["plant"]
+        values = dict(master.parameter_values({})["plant"])
+        values["J[2,2]"] = math.nan
+        plant.start_run([])
+        with pytest.raises(ParameterError, match=r"plant\.J = \[.*nan.*\] refused"):
+            plant.setup(0.0, 1.0, list(values.items()))
+        assert master.run(stop_time=0.1).values["time"][-1] == pytest.approx(0.1)
+
+
+def test_a_value_the_fmi3_fmu_refuses_fails_before_the_run_with_its_log():
+    with Master("problem1-euler", fmi=3) as master, pytest.raises(SetupError, match="tau"):
+        master.run(parameters={"controller.tau": -1.0}, stop_time=1.0)
