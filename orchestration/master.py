@@ -710,13 +710,13 @@ class _Instance:
         """fmi2Reset (fmi3Reset), which the standard allows in every state but after
         fmi2Fatal; when the FMU refuses it, the instance is freed and instantiated again."""
         function = self.standard + "Reset"
-        status = self.slave.dll[function](self.component)
+        status = getattr(self.slave.dll, function)(self.component)
         if status >= fmi2Fatal:
             self.worst_status = status
             raise SetupError(f"{self.name}: {function} returned {status_name(function, status)}"
                              + _log_of(self.name, self.messages))
         if status > fmi2Warning:
-            self.slave.dll[self.standard + "FreeInstance"](self.component)
+            getattr(self.slave.dll, self.standard + "FreeInstance")(self.component)
             self.component.value = None
             self._instantiate()
         self.worst_status = 0
@@ -812,7 +812,7 @@ class _Instance:
         allows it (not after an error or fatal status); the instance stays for the next run."""
         if self.initialized and self.worst_status < fmi2Error:
             self.worst_status = max(self.worst_status,
-                                    self.slave.dll[self.standard + "Terminate"](self.component))
+                                    getattr(self.slave.dll, self.standard + "Terminate")(self.component))
         self.initialized = False
 
     def release(self):
@@ -820,7 +820,7 @@ class _Instance:
         library."""
         _MESSAGE_LISTS.pop(self.key, None)
         if self.component.value is not None and self.worst_status < fmi2Fatal:
-            self.slave.dll[self.standard + "FreeInstance"](self.component)
+            getattr(self.slave.dll, self.standard + "FreeInstance")(self.component)
         self.component.value = None
         self.slave.freeLibrary()
 

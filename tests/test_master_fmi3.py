@@ -160,7 +160,7 @@ def scenario_of_fmi3_fmus(tmp_path, reverse_connections=False, drop=None):
     return folder
 
 
-def test_an_ssd_that_sources_fmi3_fmus_runs_them(tmp_path):
+def test_an_ssd_that_sources_fmi3_fmus_runs_them_also_beside_a_2_0_one(tmp_path):
     folder = scenario_of_fmi3_fmus(tmp_path)
     result3 = simulate(folder, record_interval=1)
     assert result3.fmi == "3.0"
@@ -168,6 +168,10 @@ def test_an_ssd_that_sources_fmi3_fmus_runs_them(tmp_path):
     assert largest_difference(values2, result3.values) <= TOLERANCE
     with pytest.raises(ValueError, match="is an FMI 3.0 FMU"):
         Master(folder, fmi=2)
+    (folder / "resources" / "SpacecraftPlant.fmu").unlink()    # the plant: the project's 2.0 edition
+    mixed = simulate(folder, record_interval=1)
+    assert mixed.fmi == "2.0+3.0"
+    assert largest_difference(values2, mixed.values) <= TOLERANCE
 
 
 def test_fmi3_connections_in_any_order_and_an_unconnected_element(tmp_path):
