@@ -223,6 +223,9 @@ function(add_fmu NAME)
     add_executable(${NAME}_model_description3 ${SRC}/fmi3/model_description.c ${SRC}/fmu/arrays.c
         ${DESCRIPTION_SOURCES} ${FMU_TABLE})
     target_include_directories(${NAME}_model_description3 PRIVATE ${model_dirs} ${generated} ${COMMON_INCLUDES})
+    add_executable(${NAME}_terminals_and_icons ${SRC}/fmi3/terminals_and_icons.c ${SRC}/fmu/arrays.c
+        ${DESCRIPTION_SOURCES} ${FMU_TABLE})
+    target_include_directories(${NAME}_terminals_and_icons PRIVATE ${model_dirs} ${generated} ${COMMON_INCLUDES})
     set(fmu3_sources ${model_sources} ${ATTITUDE_SOURCES} ${FMI3_LAYER_SOURCES})
     file(GLOB fmi3_headers CONFIGURE_DEPENDS ${SRC}/fmi3/*.h)
     set(fmu3_headers ${model_headers} ${common_headers} ${fmi3_headers} ${generated}/model_guid.h
@@ -240,10 +243,15 @@ function(add_fmu NAME)
         COMMAND $<TARGET_FILE:${NAME}_model_description3> ${staging3}/modelDescription.xml
                 ${staging3}/sources/buildDescription.xml ${source3_names}
         COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}_fmi3> ${staging3}/binaries/${FMI3_PLATFORM}/
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${staging3}/terminalsAndIcons
+        COMMAND $<TARGET_FILE:${NAME}_terminals_and_icons> ${staging3}/terminalsAndIcons/terminalsAndIcons.xml
+        COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/draw_icon.py ${NAME}
+                ${staging3}/terminalsAndIcons/icon.png
         COMMAND ${CMAKE_COMMAND} -E copy ${fmu3_sources} ${fmu3_headers} ${staging3}/sources/
         COMMAND ${CMAKE_COMMAND} -E chdir ${staging3}
-                ${CMAKE_COMMAND} -E tar cf ${fmu3} --format=zip modelDescription.xml binaries sources
+                ${CMAKE_COMMAND} -E tar cf ${fmu3} --format=zip modelDescription.xml binaries sources terminalsAndIcons
         DEPENDS ${NAME}_fmi3 ${NAME}_model_description3 ${fmu3_sources} ${fmu3_headers}
+                ${NAME}_terminals_and_icons ${CMAKE_CURRENT_SOURCE_DIR}/scripts/draw_icon.py
         COMMENT "Packing ${fmu3}"
         VERBATIM)
     add_custom_target(${NAME}_fmu3 ALL DEPENDS ${fmu3})

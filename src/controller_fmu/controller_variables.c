@@ -1,5 +1,6 @@
 /* The variable table of the AttitudeController FMU: the only source of its
- * value references, names, units, start values and modelDescription.xml. */
+ * value references, names, units, start values and modelDescription.xml,
+ * and its terminals. */
 #include "controller_model.h"
 #include "controller_variables.h"
 #include "model_guid.h"
@@ -24,3 +25,7 @@ const fmu_model_info FMU_MODEL_INFO = {
     .n_enum_types = FMU_COUNT(ENUMERATION_TYPES),
     .n_event_indicators = CONTROLLER_EVENT_INDICATORS,
 };
+
+static const fmu_terminal TERMINALS[] = {CONTROLLER_TERMINAL_TABLE()};
+
+const fmu_terminal_list FMU_TERMINALS = {TERMINALS, FMU_COUNT(TERMINALS)};

@@ -12,6 +12,8 @@
 #include "controller.h"
 #include "enumerations.h"
 #include "fmu_model.h"
+#include "shared_terminals.h"
+#include "terminals.h"
 #include "validation.h"
 #include "variable_groups.h"
 
@@ -88,5 +90,26 @@ enum { CONTROLLER_ATTITUDE_INPUT = GROUP_ATTITUDE, CONTROLLER_RATE_INPUT = GROUP
                        "largest measured |gamma| the angle law accepts; beyond it a step is discarded"), \
     FMU_REAL_PARAMETER(PREFIX "qNormMax", MEMBER q_norm_max, 100.0, "1", NULL, \
                        "largest measured |q| the Rodrigues law accepts; beyond it a step is discarded")
+
+/* The terminals of AttitudeController (terminals.h), the fields MEMBER phi, ...
+ * of FMU_DATA as in CONTROLLER_VARIABLE_TABLE: the measurement it reads, the
+ * torque it commands, its model of the plant's parameters, and the law and
+ * the target, each set as a group. */
+#define CONTROLLER_LAW_TERMINAL "controlLaw", "org.attitude-fmu.ControlLaw", "none", \
+    "the law: its parameter set, its time constant tau and its feed-forward and gravity-gradient options"
+#define CONTROLLER_TARGET_TERMINAL "target", "org.attitude-fmu.Target", "none", \
+    "the target: constant in each parameter set, or the Euler-angle program"
+#define CONTROLLER_TERMINAL_TABLE(MEMBER) \
+    FMU_TERMINAL(ATTITUDE_MEASUREMENT_TERMINAL, FMU_MEMBER(MEMBER phi), FMU_MEMBER(MEMBER lambda), \
+                 FMU_MEMBER(MEMBER q), FMU_MEMBER(MEMBER sigma), FMU_MEMBER(MEMBER omega)), \
+    FMU_TERMINAL(TORQUE_COMMAND_TERMINAL, FMU_MEMBER(MEMBER result.m_c)), \
+    FMU_TERMINAL(INERTIA_TERMINAL, FMU_MEMBER(MEMBER law.inertia)), \
+    FMU_TERMINAL(ORBIT_TERMINAL, FMU_MEMBER(MEMBER mu), FMU_MEMBER(MEMBER radius), \
+                 FMU_MEMBER(MEMBER orbit.reference_frame)), \
+    FMU_TERMINAL(CONTROLLER_LAW_TERMINAL, FMU_MEMBER(MEMBER law_set), FMU_MEMBER(MEMBER law.tau), \
+                 FMU_MEMBER(MEMBER law.feedforward), FMU_MEMBER(MEMBER law.compensate_gravity_gradient)), \
+    FMU_TERMINAL(CONTROLLER_TARGET_TERMINAL, FMU_MEMBER(MEMBER phi_target), FMU_MEMBER(MEMBER lambda_target), \
+                 FMU_MEMBER(MEMBER q_target), FMU_MEMBER(MEMBER sigma_target), FMU_MEMBER(MEMBER program), \
+                 FMU_MEMBER(MEMBER phi_amplitude), FMU_MEMBER(MEMBER phi_period), FMU_MEMBER(MEMBER phi_phase))
 
 #endif

@@ -53,3 +53,21 @@ const fmu_model_info FMU_MODEL_INFO = {
     .n_enum_types = FMU_COUNT(LOOP_ENUMERATION_TYPES),
     .n_event_indicators = PLANT_EVENT_INDICATORS + CONTROLLER_EVENT_INDICATORS,
 };
+
+/* The parts' terminals inside a terminal "plant" and one "controller", their
+ * variables those of the loop's table; the signal members are all outputs
+ * here (the parts' inputs are connected inside the loop). */
+static const fmu_terminal PLANT_TERMINALS[] = {PLANT_TERMINAL_TABLE(plant.)};
+static const fmu_terminal CONTROLLER_TERMINALS[] = {CONTROLLER_TERMINAL_TABLE(controller.)};
+
+#define LOOP_EXCHANGE_TERMINAL "exchange", "org.attitude-fmu.LoopExchange", "none", \
+    "how the plant and the controller exchange inside the loop: the sub-step and the coupling of the torque"
+
+static const fmu_terminal TERMINALS[] = {
+    FMU_TERMINAL(LOOP_EXCHANGE_TERMINAL, FMU_MEMBER(loop_step), FMU_MEMBER(coupling)),
+    FMU_NESTING_TERMINAL("plant", "the terminals of SpacecraftPlant, on the loop's plant.* variables", PLANT_TERMINALS),
+    FMU_NESTING_TERMINAL("controller", "the terminals of AttitudeController, on the loop's controller.* variables",
+                         CONTROLLER_TERMINALS),
+};
+
+const fmu_terminal_list FMU_TERMINALS = {TERMINALS, FMU_COUNT(TERMINALS)};

@@ -1,5 +1,6 @@
 /* The variable table of the SpacecraftPlant FMU: the only source of its value
- * references, names, units, start values and modelDescription.xml. */
+ * references, names, units, start values and modelDescription.xml, and its
+ * terminals. */
 #include "model_guid.h"
 #include "plant_model.h"
 #include "plant_variables.h"
@@ -22,3 +23,7 @@ const fmu_model_info FMU_MODEL_INFO = {
     .n_enum_types = FMU_COUNT(ENUMERATION_TYPES),
     .n_event_indicators = PLANT_EVENT_INDICATORS,
 };
+
+static const fmu_terminal TERMINALS[] = {PLANT_TERMINAL_TABLE()};
+
+const fmu_terminal_list FMU_TERMINALS = {TERMINALS, FMU_COUNT(TERMINALS)};

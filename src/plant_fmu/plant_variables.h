@@ -11,6 +11,8 @@
 #include "enumerations.h"
 #include "fmu_model.h"
 #include "plant.h"
+#include "shared_terminals.h"
+#include "terminals.h"
 #include "validation.h"
 #include "variable_groups.h"
 
@@ -72,5 +74,21 @@ enum { PLANT_TORQUE_INPUT = GROUP_TORQUE };
                            GROUP_ATTITUDE | GROUP_RATE, "kinematics (12), (13), (19), (25); 0 in an unused slot"), \
     FMU_DERIVATIVE_VECTOR3(PREFIX "omega", MEMBER omega_dot, MEMBER omega, "rad/s2", "deg/s2", \
                            GROUP_TORQUE | GROUP_ATTITUDE | GROUP_RATE, "Euler's equation (28)")
+
+/* The terminals of SpacecraftPlant (terminals.h), the fields MEMBER phi, ...
+ * of FMU_DATA as in PLANT_VARIABLE_TABLE: the measurement it gives the
+ * controller, the torque it takes, the parameters the controller shares, and
+ * the initial state, set as a group. */
+#define PLANT_INITIAL_STATE_TERMINAL "initialState", "org.attitude-fmu.InitialState", "none", \
+    "the integrated parameter set, the initial attitude in each set and the initial rate, set as one group"
+#define PLANT_TERMINAL_TABLE(MEMBER) \
+    FMU_TERMINAL(ATTITUDE_MEASUREMENT_TERMINAL, FMU_MEMBER(MEMBER phi), FMU_MEMBER(MEMBER lambda), \
+                 FMU_MEMBER(MEMBER q), FMU_MEMBER(MEMBER sigma), FMU_MEMBER(MEMBER omega)), \
+    FMU_TERMINAL(TORQUE_COMMAND_TERMINAL, FMU_MEMBER(MEMBER m_c)), \
+    FMU_TERMINAL(INERTIA_TERMINAL, FMU_MEMBER(MEMBER inertia)), \
+    FMU_TERMINAL(ORBIT_TERMINAL, FMU_MEMBER(MEMBER mu), FMU_MEMBER(MEMBER radius), FMU_MEMBER(MEMBER reference_frame)), \
+    FMU_TERMINAL(PLANT_INITIAL_STATE_TERMINAL, FMU_MEMBER(MEMBER parameterization), FMU_MEMBER(MEMBER phi_start), \
+                 FMU_MEMBER(MEMBER lambda_start), FMU_MEMBER(MEMBER q_start), FMU_MEMBER(MEMBER sigma_start), \
+                 FMU_MEMBER(MEMBER omega_start))
 
 #endif
