@@ -1,12 +1,18 @@
 """Draw an FMU's icon, model.png at the FMU's root (FMI 2.0 section 2.1, shown by
-importers in their block libraries), run by the build:
+importers in their block libraries) and terminalsAndIcons/icon.png of the FMI 3.0
+editions, or the icon of a terminal (terminalsAndIcons/input.png, output.png), run by
+the build:
 
     python scripts/draw_icon.py SpacecraftPlant|AttitudeController|AttitudeLoop OUTPUT.png
+    python scripts/draw_icon.py input|output OUTPUT.png
 
 SpacecraftPlant: the spacecraft body with its body frame and the control torque M_c
 about an axis; AttitudeController: the body frame turned towards the dashed target
 frame by the torque; AttitudeLoop: both inside a feedback loop. 128 x 128 pixels,
-the same bytes on every build (no date or version in the file).
+the same bytes on every build (no date or version in the file). A terminal: a triangle
+pointing to the right, filled for an input (drawn on the icon's left edge), hollow for
+an output (on its right edge), as Modelica draws signal connectors; 32 x 32 pixels,
+transparent around it.
 """
 import sys
 
@@ -20,6 +26,8 @@ from matplotlib.patches import FancyArrowPatch, Polygon  # noqa: E402
 SIZE_PIXELS, DPI = 128, 64
 AXIS_COLOURS = ("#d62728", "#2ca02c", "#1f77b4")  # x, y, z
 TORQUE_COLOUR = "#ff7f0e"
+TERMINAL_COLOUR = "#00007f"  # terminalsAndIcons.xml's defaultConnectionColor "0 0 127"
+TERMINAL_PIXELS = 32
 
 
 def projected(vector):
@@ -101,7 +109,22 @@ def draw_icon(model, output):
     plt.close(figure)
 
 
+def draw_terminal(kind, output):
+    figure = plt.figure(figsize=(TERMINAL_PIXELS / DPI, TERMINAL_PIXELS / DPI), dpi=DPI)
+    ax = figure.add_axes((0, 0, 1, 1))
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.axis("off")
+    ax.add_patch(Polygon([(0.05, 0.05), (0.95, 0.5), (0.05, 0.95)], closed=True, linewidth=2,
+                         edgecolor=TERMINAL_COLOUR, facecolor=TERMINAL_COLOUR if kind == "input" else "white"))
+    figure.savefig(output, dpi=DPI, transparent=True, metadata={"Software": None})
+    plt.close(figure)
+
+
 if __name__ == "__main__":
     if len(sys.argv) != 3:
         raise SystemExit(__doc__)
-    draw_icon(sys.argv[1], sys.argv[2])
+    if sys.argv[1] in ("input", "output"):
+        draw_terminal(sys.argv[1], sys.argv[2])
+    else:
+        draw_icon(sys.argv[1], sys.argv[2])

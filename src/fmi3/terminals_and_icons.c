@@ -8,7 +8,9 @@
  * parameter is propagated), its variableName the FMI 3.0 variable (an array
  * whole, as model_description.c names it), its memberName that name after its
  * last '.'. <GraphicalRepresentation> places the FMU's icon,
- * terminalsAndIcons/icon.png, on the default coordinate system. The program
+ * terminalsAndIcons/icon.png, on the default coordinate system, a terminal
+ * of inputs on its left edge, one of outputs on its right (input.png,
+ * output.png; scripts/draw_icon.py draws the three). The program
  * fails (and so the build) on a member that is no variable of the 3.0 edition
  * (no table entry reads its field, or one inside an array), a local (a signal
  * is an input, an output or a parameter), a member name twice in a terminal,
@@ -91,7 +93,52 @@ static bool check_terminals(const fmu_model_info *info, const fmu_terminal_list 
     return ok;
 }
 
-static void write_terminals(FILE *out, const fmu_model_info *info, const fmu_terminal_list *list, int depth)
+/* Where a terminal is drawn: a terminal of inputs on the icon's left edge
+ * (SIDE_INPUT), one of outputs on its right (SIDE_OUTPUT), others not. */
+typedef enum { SIDE_NONE, SIDE_INPUT, SIDE_OUTPUT } terminal_side;
+
+static terminal_side side_of(const fmu_model_info *info, const fmu_terminal *terminal)
+{
+    bool inputs = terminal->n_members > 0, outputs = terminal->n_members > 0;
+    for (size_t m = 0; m < terminal->n_members; m++) {
+        const fmu_causality causality = info->variables[member_variable(info, terminal->members[m])].causality;
+        inputs = inputs && causality == FMU_INPUT;
+        outputs = outputs && causality == FMU_OUTPUT;
+    }
+    return inputs ? SIDE_INPUT : outputs ? SIDE_OUTPUT : SIDE_NONE;
+}
+
+/* How many terminals of the tree `list` are drawn on each side. */
+static void count_sides(const fmu_model_info *info, const fmu_terminal_list *list, size_t on_side[3])
+{
+    for (size_t t = 0; t < list->count; t++) {
+        on_side[side_of(info, &list->terminals[t])]++;
+        count_sides(info, &list->terminals[t].nested, on_side);
+    }
+}
+
+/* Where the terminals go: how many on each side, how many placed so far. */
+typedef struct {
+    size_t on_side[3];
+    size_t placed[3];
+} placement;
+
+/* <TerminalGraphicalRepresentation> of the next terminal on `side`: a 20 x 20
+ * square outside the icon's edge (-100..100), the terminals of a side, nested
+ * ones too, spread evenly along it in the order of the file, drawn as
+ * input.png or output.png. */
+static void write_terminal_graphics(FILE *out, terminal_side side, placement *places, int depth)
+{
+    const size_t index = places->placed[side]++;
+    const double y = 100.0 - 200.0 * ((double)index + 0.5) / (double)places->on_side[side];
+    const double x = side == SIDE_INPUT ? -120.0 : 100.0;
+    fprintf(out, "%*s<TerminalGraphicalRepresentation x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" iconBaseName=\"%s\""
+                 " defaultConnectionColor=\"0 0 127\"/>\n",
+            2 * depth, "", x, y - 10.0, x + 20.0, y + 10.0, side == SIDE_INPUT ? "input" : "output");
+}
+
+static void write_terminals(FILE *out, const fmu_model_info *info, const fmu_terminal_list *list, int depth,
+                            placement *places)
 {
     for (size_t t = 0; t < list->count; t++) {
         const fmu_terminal *terminal = &list->terminals[t];
@@ -110,7 +157,9 @@ static void write_terminals(FILE *out, const fmu_model_info *info, const fmu_ter
             attribute(out, "memberName", member);
             fputs(" variableKind=\"signal\"/>\n", out);
         }
-        write_terminals(out, info, &terminal->nested, depth + 1);
+        write_terminals(out, info, &terminal->nested, depth + 1, places);
+        const terminal_side side = side_of(info, terminal);
+        if (side != SIDE_NONE) write_terminal_graphics(out, side, places, depth + 1);
         fprintf(out, "%*s</Terminal>\n", 2 * depth, "");
     }
 }
@@ -122,7 +171,9 @@ static void write_terminals_and_icons(FILE *out, const fmu_model_info *info, con
           "    <CoordinateSystem x1=\"-100\" y1=\"-100\" x2=\"100\" y2=\"100\" suggestedScalingFactorTo_mm=\"0.1\"/>\n"
           "    <Icon x1=\"-100\" y1=\"-100\" x2=\"100\" y2=\"100\"/>\n"
           "  </GraphicalRepresentation>\n  <Terminals>\n", out);
-    write_terminals(out, info, terminals, 2);
+    placement places = {{0}, {0}};
+    count_sides(info, terminals, places.on_side);
+    write_terminals(out, info, terminals, 2, &places);
     fputs("  </Terminals>\n</fmiTerminalsAndIcons>\n", out);
 }
 
