@@ -72,8 +72,8 @@ static bool check_terminals(const fmu_model_info *info, const fmu_terminal_list 
             char name[NAME_CAPACITY], other_name[NAME_CAPACITY];
             const char *member = member_name(v, name);
             if (!member || v->causality == FMU_LOCAL) {
-                fprintf(stderr, "%s: %s in terminal %s%s is local or its name too long\n", info->model_identifier,
-                        v->name, parent, terminal->name);
+                fprintf(stderr, "%s: %s in terminal %s%s is %s\n", info->model_identifier, v->name, parent,
+                        terminal->name, member ? "a local, no signal" : "too long a name");
                 ok = false;
                 continue;
             }
