@@ -1,6 +1,6 @@
 /* The variable table of the AttitudeController FMU: the only source of its
  * value references, names, units, start values and modelDescription.xml,
- * and its terminals. */
+ * and (FMU_TERMINALS) of its terminalsAndIcons.xml. */
 #include "controller_model.h"
 #include "controller_variables.h"
 #include "model_guid.h"

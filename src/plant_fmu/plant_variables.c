@@ -1,6 +1,6 @@
 /* The variable table of the SpacecraftPlant FMU: the only source of its value
- * references, names, units, start values and modelDescription.xml, and its
- * terminals. */
+ * references, names, units, start values and modelDescription.xml, and (FMU_TERMINALS)
+ * of its terminalsAndIcons.xml. */
 #include "model_guid.h"
 #include "plant_model.h"
 #include "plant_variables.h"
