@@ -191,8 +191,8 @@ def _refusal(model_name, call, expected_text, initialize=True):
 
 @pytest.mark.parametrize("call, expected", [
     (lambda f: output_derivatives(f, ["V_c"])[0], "V_c (value reference"),
-    (lambda f: output_derivatives(f, ["M_c[1]"], order=2)[0], "order[0] = 2 for M_c[1]"),
-    (lambda f: output_derivatives(f, ["M_c[1]"], order=0)[0], "order[0] = 0 for M_c[1]"),
+    (lambda f: output_derivatives(f, ["M_c[1]"], order=2)[0], "order 2 for M_c[1]"),
+    (lambda f: output_derivatives(f, ["M_c[1]"], order=0)[0], "order 0 for M_c[1]"),
     (lambda f: set_input_derivatives(f, ["omega[1]"], [1.0]), "omega[1] (value reference"),
 ])
 def test_controller_refuses_derivatives_it_does_not_have(call, expected):
@@ -200,7 +200,7 @@ def test_controller_refuses_derivatives_it_does_not_have(call, expected):
 
 
 @pytest.mark.parametrize("call, expected", [
-    (lambda f: set_input_derivatives(f, ["M_c[2]"], [1.0], order=2), "order[0] = 2 for M_c[2]"),
+    (lambda f: set_input_derivatives(f, ["M_c[2]"], [1.0], order=2), "order 2 for M_c[2]"),
     (lambda f: set_input_derivatives(f, ["M_c[2]"], [float("nan")]), "M_c[2] = nan is not a finite number"),
     (lambda f: set_input_derivatives(f, ["mu"], [1.0]), "mu (value reference"),
     (lambda f: output_derivatives(f, ["M_c[1]"])[0], "M_c[1] (value reference"),

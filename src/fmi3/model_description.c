@@ -8,10 +8,11 @@
  * The table's consecutive entries NAME[i] (NAME[i,j]) become one array
  * variable NAME with its <Dimension>s (arrays.h), value reference the index
  * of its first entry; after them come time and the event indicators
- * (fmi3_extra_variables.h). Causality fixes variability and initial as in 2.0. The
+ * (fmi3_extra_variables.h). Causality fixes variability and initial, and the
+ * outputs' rates maxOutputDerivativeOrder, as in 2.0. The
  * program fails (and so the build) on a table it cannot describe: besides the
  * checks both editions share, an array whose elements are not in row-major
- * order or do not agree in type, causality, unit, role or dependencies. */
+ * order or do not agree in type, causality, unit, role, rate or dependencies. */
 #include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
@@ -45,7 +46,8 @@ static bool element_agrees(const fmu_variable *f, const fmu_variable *e)
 {
     return f->type == e->type && f->causality == e->causality && f->role == e->role && same_strings(f->unit, e->unit) &&
            same_strings(f->display_unit, e->display_unit) && f->enum_type == e->enum_type && f->group == e->group &&
-           f->depends_on == e->depends_on && f->nominal == e->nominal && same_strings(f->description, e->description);
+           f->depends_on == e->depends_on && f->nominal == e->nominal && same_strings(f->description, e->description) &&
+           f->has_rate == e->has_rate;
 }
 
 static bool check_arrays(const fmu_model_info *info)
@@ -213,7 +215,7 @@ static void write_model_description(FILE *out, const fmu_model_info *info)
     attribute(out, "modelIdentifier", info->model_identifier);
     fprintf(out, "%s canHandleVariableCommunicationStepSize=\"true\" hasEventMode=\"false\""
                  " canReturnEarlyAfterIntermediateUpdate=\"false\" providesIntermediateUpdate=\"false\""
-                 " maxOutputDerivativeOrder=\"0\"/>\n", common);
+                 " maxOutputDerivativeOrder=\"%d\"/>\n", common, fmu_model_has_rates(info, FMU_OUTPUT));
     write_units(out, info);
     write_enumeration_types(out, info, "EnumerationType", NULL);
     write_log_categories_and_experiment(out, info);

@@ -25,8 +25,8 @@ static const fmu_variable *rate_variable(fmu_instance *instance, const unsigned 
         return NULL;
     }
     if (order[i] != 1) {
-        instance_log(instance, FMU_ERROR, "%s: order[%zu] = %d for %s: %s gives first derivatives only (order 1)",
-                     function, i, order[i], v->name, info->model_identifier);
+        instance_log(instance, FMU_ERROR, "%s: order %d for %s: %s gives first derivatives only (order 1)",
+                     function, order[i], v->name, info->model_identifier);
         return NULL;
     }
     return v;
