@@ -55,6 +55,8 @@ ALLOWED = {
     "fmi3EnterStepMode": (set(), set()),
     "fmi3EvaluateDiscreteStates": (set(), set()),
     "fmi3DoStep": ({STEP}, set()),
+    # FMI 3.0 allows it in the states Step Mode and Terminated; in the error state as every getter
+    "fmi3GetOutputDerivatives": ({STEP, STEP_FAILED, TERMINATED, ERROR}, set()),
     "fmi3UpdateDiscreteStates": (set(), {EVENT}),
     "fmi3EnterContinuousTimeMode": (set(), {EVENT}),
     "fmi3CompletedIntegratorStep": (set(), {CONTINUOUS}),
@@ -132,6 +134,8 @@ def _call(fmu, row, saved):
     if row == "fmi3GetDirectionalDerivative":
         vrs = vr_array([v["Lambda"].vr])
         return fmu.call(row, vrs, 1, vr_array([v["omega"].vr]), 1, doubles, 3, doubles, 4)
+    if row == "fmi3GetOutputDerivatives":
+        return fmu.call(row, vr_array([v["Phi"].vr]), 1, (ctypes.c_int32 * 1)(1), doubles, 3)
     if row == "fmi3DoStep":
         return fmu.step(0.01 if fmu.last_time else 0.0, 0.001)[0]
     if row == "fmi3UpdateDiscreteStates":

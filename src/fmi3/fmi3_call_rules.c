@@ -55,6 +55,7 @@ const fmu_call_rule FMI3_RULES[FMI3_FUNCTION_COUNT] = {
     [FMI3_GET_NUMBER_OF_EVENT_INDICATORS] =  {"fmi3GetNumberOfEventIndicators",  NONE,           ME_ANY},
     [FMI3_GET_NUMBER_OF_CONTINUOUS_STATES] = {"fmi3GetNumberOfContinuousStates", NONE,           ME_ANY},
     [FMI3_ENTER_STEP_MODE] =                 {"fmi3EnterStepMode",               NONE,           NONE},
+    /* step mode and terminated, as the getters */
     [FMI3_GET_OUTPUT_DERIVATIVES] =          {"fmi3GetOutputDerivatives",        CS_INITIALIZED, NONE},
     [FMI3_DO_STEP] =                         {"fmi3DoStep",                      STATE_STEP_COMPLETE, NONE},
 };
