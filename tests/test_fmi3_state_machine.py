@@ -135,7 +135,8 @@ def _call(fmu, row, saved):
         vrs = vr_array([v["Lambda"].vr])
         return fmu.call(row, vrs, 1, vr_array([v["omega"].vr]), 1, doubles, 3, doubles, 4)
     if row == "fmi3GetOutputDerivatives":
-        return fmu.call(row, vr_array([v["Phi"].vr]), 1, (ctypes.c_int32 * 1)(1), doubles, 3)
+        return fmu.call(row, vr_array([v["Phi"].vr]), ctypes.c_size_t(1), (ctypes.c_int32 * 1)(1), doubles,
+                        ctypes.c_size_t(3))
     if row == "fmi3DoStep":
         return fmu.step(0.01 if fmu.last_time else 0.0, 0.001)[0]
     if row == "fmi3UpdateDiscreteStates":
