@@ -2,17 +2,17 @@
 of the 2.0 editions (the same core, so the same numbers):
 
 - every FMU declares the same maxOutputDerivativeOrder in both editions;
-- along a shipped scenario (paper-tracking, its parameters; the plant and the controller
-  exchanging every step as the master does, and AttitudeLoop on its own), at several
+- along a shipped scenario (paper-tracking with its parameters: AttitudeLoop on its own,
+  and the plant and the controller exchanging every step, Gauss-Seidel), at several
   communication points, the derivative of every output that has one (docs/MODEL.md:
   the plant's attitude outputs, omega and M_g, the controller's M_c and omega_c), read
-  whole, several arrays in one call, equals the 2.0 one of each element bit for bit;
+  whole, several arrays in one call, equals the 2.0 one of each element bit for bit, and
+  so do the outputs: the 3.0 plant, which has no input derivatives, holds M_c over a step
+  as the 2.0 plant does without fmi2SetRealInputDerivatives;
 - a bad call is refused with fmi3Error and a message naming the variable or the order:
-  order 0 or 2, a value reference of an output without a derivative, of an input, of a
-  parameter, of no Float64, of time, inside an array or past the table, and nValues
-  that does not count the elements; no input derivatives in FMI 3.0 (the plant holds its
-  inputs over a step: the 3.0 plant's step under a held M_c is the 2.0 step without
-  fmi2SetRealInputDerivatives, to the bit)."""
+  order 0, 2 or 3, a value reference of an output without a derivative, of an input, of
+  a parameter, of an Enumeration, of time, inside an array or past the table, nValues
+  that does not count the elements, NULL arrays."""
 import ctypes
 import re
 import xml.etree.ElementTree as ET
@@ -156,13 +156,14 @@ def test_the_plant_and_the_controller_give_the_2_0_derivatives_along_the_scenari
 
 
 def _refused(model, call, expected):
+    """`call` on an instance after a step returns fmi3Error and logs `expected` (or expected(variables))."""
     fmu = Instance3(model)
     assert fmu.initialize() == fmi3OK
     assert fmu.step(0.0, 0.1)[0] == fmi3OK
     mark = len(fmu.messages)
     assert call(fmu) == fmi3Error
     errors = fmu.errors_since(mark)
-    expected = expected.format(inside_phi=fmu.variables["Phi"].vr + 1)
+    expected = expected(fmu.variables) if callable(expected) else expected
     assert any(expected in e for e in errors), errors
     fmu.free()
 
@@ -178,13 +179,17 @@ def _raw(fmu, vr, n_values, order=1):
     (lambda f: derivatives3(f, ["omega"], order=0)[0], "order 0 for omega[1]"),
     (lambda f: derivatives3(f, ["M_c"])[0], "M_c[1] (value reference"),  # an input
     (lambda f: derivatives3(f, ["J"])[0], "J[1,1] (value reference"),  # a parameter
-    (lambda f: derivatives3(f, ["parameterization"])[0], "parameterization (value reference"),  # no Float64
+    (lambda f: derivatives3(f, ["parameterization"])[0],  # an Enumeration
+     lambda v: f"value reference {v['parameterization'].vr} is not a Float64 variable"),
     (lambda f: derivatives3(f, ["time"])[0], "time (value reference"),
     (lambda f: derivatives3(f, ["Phi", "omega"], n_values=5)[0], "nValues = 5, but the 2 value references name 6"),
-    (lambda f: _raw(f, f.variables["Phi"].vr + 1, 1), "value reference {inside_phi} is not a variable"),
-    (lambda f: _raw(f, 10_000, 1), "value reference 10000 is not a variable"),
+    (lambda f: _raw(f, f.variables["Phi"].vr + 1, 1),  # inside the array Phi
+     lambda v: f"value reference {v['Phi'].vr + 1} is not a Float64 variable"),
+    (lambda f: _raw(f, 10_000, 1), "value reference 10000 is not a Float64 variable"),
     (lambda f: f.call("fmi3GetOutputDerivatives", None, ctypes.c_size_t(1), None, None, ctypes.c_size_t(1)),
-     "valueReferences[], orders[] or values[] is NULL"),
+     "orders[] is NULL"),
+    (lambda f: f.call("fmi3GetOutputDerivatives", None, ctypes.c_size_t(1), (ctypes.c_int32 * 1)(1), None,
+                      ctypes.c_size_t(1)), "valueReferences[] or values[] is NULL"),
 ])
 def test_the_plant_refuses_a_bad_call(call, expected):
     _refused("SpacecraftPlant", call, expected)

@@ -41,54 +41,27 @@ fmi3Status fmi3EnterStepMode(fmi3Instance instance)
     return fmi3Error;
 }
 
-/* The number of values of variable vr, one per element; 0 after logging when
- * vr names no Float64 variable of the table. Whether it is an output with a
- * derivative, and the order, rates.c checks. */
-static size_t derivative_values(fmu_instance *instance, fmi3ValueReference vr, const char *function)
-{
-    const fmu_model_info *info = instance->model->info;
-    const size_t length = array_length(info, vr);
-    if (length == 0) {
-        const bool event_indicators = info->n_event_indicators > 0 && vr == fmi3_event_indicators_vr(info);
-        const char *beyond = vr == fmi3_time_vr(info) ? "time" : event_indicators ? "eventIndicators" : NULL;
-        if (beyond) {
-            instance_log(instance, FMU_ERROR, "%s: %s (value reference %u) is not an output of %s with a derivative",
-                         function, beyond, vr, info->model_identifier);
-        } else {
-            instance_log(instance, FMU_ERROR, "%s: value reference %u is not a variable of %s", function, vr,
-                         info->model_identifier);
-        }
-        return 0;
-    }
-    if (info->variables[vr].type != FMU_REAL) {
-        char name[128];
-        array_base_name(info->variables[vr].name, name, sizeof name);
-        instance_log(instance, FMU_ERROR, "%s: %s (value reference %u) is not a Float64 variable of %s", function,
-                     name, vr, info->model_identifier);
-        return 0;
-    }
-    return length;
-}
-
-/* False, after logging, unless the arrays are there and the value references name nValues values. */
+/* False, after logging, unless the arrays are there and valueReferences[]
+ * name Float64 variables of the table of nValues values together (fmi3_variables.c).
+ * Whether each is an output with a derivative, and the order, rates.c checks. */
 static bool derivative_arguments_valid(fmu_instance *instance, const fmi3ValueReference vrs[], size_t nvr,
                                        const fmi3Int32 orders[], const fmi3Float64 values[], size_t n_values,
                                        const char *function)
 {
-    if (nvr > 0 && (!vrs || !orders || !values)) {
-        instance_log(instance, FMU_ERROR, "%s: valueReferences[], orders[] or values[] is NULL", function);
+    if (nvr > 0 && !orders) {
+        instance_log(instance, FMU_ERROR, "%s: orders[] is NULL", function);
         return false;
     }
-    size_t total = 0;
+    if (!fmi3_float64_arguments_valid(instance, vrs, nvr, values, n_values, function)) return false;
+    const fmu_model_info *info = instance->model->info;
     for (size_t k = 0; k < nvr; k++) {
-        const size_t n = derivative_values(instance, vrs[k], function);
-        if (n == 0) return false;
-        total += n;
+        if (vrs[k] < info->n_variables) continue;
+        instance_log(instance, FMU_ERROR, "%s: %s (value reference %u) is not an output of %s with a derivative",
+                     function, vrs[k] == fmi3_time_vr(info) ? "time" : "eventIndicators", vrs[k],
+                     info->model_identifier);
+        return false;
     }
-    if (total == n_values) return true;
-    instance_log(instance, FMU_ERROR, "%s: nValues = %zu, but the %zu value references name %zu values", function,
-                 n_values, nvr, total);
-    return false;
+    return true;
 }
 
 /* values: the derivative of order orders[k] of every element of valueReferences[k], k after k

@@ -50,6 +50,12 @@ static inline fmi3Status fmi3_status(fmu_status status)
     return (fmi3Status)status;
 }
 
+/* False, after logging, unless vrs[] and values are there (or nvr is 0) and
+ * vrs[] name Float64 variables (of the table, time or the event indicators)
+ * of n_values values together: fmi3GetFloat64's check of its arguments. */
+bool fmi3_float64_arguments_valid(fmu_instance *instance, const fmi3ValueReference vrs[], size_t nvr,
+                                  const void *values, size_t n_values, const char *function);
+
 /* Logs "<function>: not supported (<capability>)" and fails. */
 fmi3Status fmi3_not_supported(fmu_instance *instance, const char *function, const char *capability);
 

@@ -72,6 +72,12 @@ static bool arguments_valid(fmu_instance *instance, const fmi3ValueReference vrs
     return false;
 }
 
+bool fmi3_float64_arguments_valid(fmu_instance *instance, const fmi3ValueReference vrs[], size_t nvr,
+                                  const void *values, size_t n_values, const char *function)
+{
+    return arguments_valid(instance, vrs, nvr, FLOAT64, values, n_values, function);
+}
+
 static void indices_of(fmi3ValueReference vr, size_t n, unsigned indices[ARRAY_MAX_ELEMENTS])
 {
     for (size_t k = 0; k < n; k++) indices[k] = vr + (unsigned)k;
