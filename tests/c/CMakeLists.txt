@@ -24,7 +24,7 @@ set(LOOP_FMU_FOLDER ${CMAKE_BINARY_DIR}/AttitudeLoop/fmu)
 set(LOOP_INTEGER_FMU_FOLDER ${CMAKE_BINARY_DIR}/AttitudeLoop/fmu-integer-enumerations)
 set(FMU_FOLDERS ${PLANT_FMU_FOLDER} ${CONTROLLER_FMU_FOLDER} ${LOOP_FMU_FOLDER} ${LOOP_INTEGER_FMU_FOLDER})
 
-add_library(fmu_harness STATIC fmu_loader.c shared_library.c scenario.c)
+add_library(fmu_harness STATIC fmu_loader.c shared_library.c scenario.c harness_common.c)
 target_include_directories(fmu_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${FMI2_HEADERS_DIR})
 target_link_libraries(fmu_harness PUBLIC ${CMAKE_DL_LIBS} m)
 # a harness needs the staged FMU folders complete

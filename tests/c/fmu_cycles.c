@@ -45,40 +45,31 @@ static void run_steps(const model_view *view, fmi2Component c, unsigned variant,
     }
 }
 
+/* run_steps as the round trip takes it (harness_steps). */
+static bool steps_of_view(const void *view, fmi2Component c, unsigned variant, double *time, unsigned n, double *out)
+{
+    run_steps(view, c, variant, time, n, out);
+    return true;
+}
+
 static void state_round_trip(const model_view *view, fmi2Component c, unsigned variant, double *time,
                              unsigned repeat, fmi2FMUstate *kept)
 {
     const fmu_lib *lib = view->lib;
-    fmi2FMUstate original = NULL, restored = NULL;
-    EXPECT_STATUS(lib->GetFMUstate(c, &original), fmi2OK, "fmi2GetFMUstate");
-    size_t size = 0;
-    EXPECT_STATUS(lib->SerializedFMUstateSize(c, original, &size), fmi2OK, "fmi2SerializedFMUstateSize");
-    fmi2Byte *blob = malloc(size ? size : 1);
-    EXPECT_STATUS(lib->SerializeFMUstate(c, original, blob, size), fmi2OK, "fmi2SerializeFMUstate");
-    EXPECT_STATUS(lib->DeSerializeFMUstate(c, blob, size, &restored), fmi2OK, "fmi2DeSerializeFMUstate");
-
-    const size_t rows = (size_t)repeat * view->n_outputs;
-    double *first = calloc(rows + 1, sizeof(double)), *second = calloc(rows + 1, sizeof(double));
-    const double start = *time;
-    run_steps(view, c, variant, time, repeat, first);
-    EXPECT_STATUS(lib->SetFMUstate(c, restored), fmi2OK, "fmi2SetFMUstate");
-    *time = start;
-    run_steps(view, c, variant, time, repeat, second);
-    EXPECT_TRUE(memcmp(first, second, rows * sizeof(double)) == 0, "continuation after fmi2SetFMUstate is bit-identical");
-
+    harness_state saved = harness_state_round_trip(lib, c, steps_of_view, view, variant, time, repeat,
+                                                   view->n_outputs);
     /* reuse of a live state, then the frees */
-    EXPECT_STATUS(lib->GetFMUstate(c, &original), fmi2OK, "fmi2GetFMUstate (reuse)");
-    EXPECT_STATUS(lib->DeSerializeFMUstate(c, blob, size, &original), fmi2OK, "fmi2DeSerializeFMUstate (reuse)");
-    EXPECT_STATUS(lib->FreeFMUstate(c, &original), fmi2OK, "fmi2FreeFMUstate");
-    EXPECT_TRUE(original == NULL, "fmi2FreeFMUstate sets the state to NULL");
+    EXPECT_STATUS(lib->GetFMUstate(c, &saved.original), fmi2OK, "fmi2GetFMUstate (reuse)");
+    EXPECT_STATUS(lib->DeSerializeFMUstate(c, saved.blob, saved.size, &saved.original), fmi2OK,
+                  "fmi2DeSerializeFMUstate (reuse)");
+    EXPECT_STATUS(lib->FreeFMUstate(c, &saved.original), fmi2OK, "fmi2FreeFMUstate");
+    EXPECT_TRUE(saved.original == NULL, "fmi2FreeFMUstate sets the state to NULL");
     if (kept) {
-        *kept = restored; /* left for fmi2FreeInstance */
+        *kept = saved.restored; /* left for fmi2FreeInstance */
     } else {
-        EXPECT_STATUS(lib->FreeFMUstate(c, &restored), fmi2OK, "fmi2FreeFMUstate");
+        EXPECT_STATUS(lib->FreeFMUstate(c, &saved.restored), fmi2OK, "fmi2FreeFMUstate");
     }
-    free(first);
-    free(second);
-    free(blob);
+    free(saved.blob);
 }
 
 static void cycle(const model_view *view, unsigned index, unsigned steps)
@@ -631,36 +622,22 @@ static const model_view *other_model(const model_view *views, int n, int i)
 
 int main(int argc, char **argv)
 {
-    const unsigned long cycles = option_value(argc, argv, "--cycles", 1000);
-    const unsigned long steps = option_value(argc, argv, "--steps", 1000);
-    const int abuse = !option_flag(argc, argv, "--no-abuse");
-    const char *folders[MAX_FOLDERS];
-    const int n = positional(argc, argv, folders, MAX_FOLDERS);
-    if (n == 0) {
-        fprintf(stderr, "usage: %s [--cycles N] [--steps M] [--no-abuse] FMU_FOLDER...\n", argv[0]);
+    static harness_fmus fmus;
+    if (!harness_load(&fmus, argc, argv, 1000, MAX_FOLDERS, "[--cycles N] [--steps M] [--no-abuse] FMU_FOLDER...")) {
         return 2;
     }
-    static fmu_lib libs[MAX_FOLDERS];
-    model_view views[MAX_FOLDERS];
-    for (int i = 0; i < n; i++) {
-        if (!fmu_load(&libs[i], folders[i]) || !view_init(&views[i], &libs[i])) {
-            fprintf(stderr, "cannot load %s\n", folders[i]);
-            return 2;
-        }
-    }
-    for (int i = 0; i < n; i++) {
+    const int abuse = !option_flag(argc, argv, "--no-abuse");
+    for (int i = 0; i < fmus.n; i++) {
         const unsigned before = harness_failures;
-        for (unsigned long k = 0; k < cycles; k++) cycle(&views[i], (unsigned)k, (unsigned)steps);
+        for (unsigned long k = 0; k < fmus.cycles; k++) cycle(&fmus.views[i], (unsigned)k, (unsigned)fmus.steps);
         if (abuse) {
-            sweep(&views[i]);
-            bad_arguments(&views[i]);
-            bad_states(&views[i], other_model(views, n, i));
+            sweep(&fmus.views[i]);
+            bad_arguments(&fmus.views[i]);
+            bad_states(&fmus.views[i], other_model(fmus.views, fmus.n, i));
         }
-        printf("fmu_cycles: %s: %lu cycles x %lu steps%s: %s\n", libs[i].identifier, cycles, steps,
+        printf("fmu_cycles: %s: %lu cycles x %lu steps%s: %s\n", fmus.libs[i].identifier, fmus.cycles, fmus.steps,
                abuse ? " + every function in every state + error paths" : "",
                harness_failures == before ? "OK" : "FAILED");
     }
-    for (int i = 0; i < n; i++) fmu_unload(&libs[i]);
-    printf("fmu_cycles: %u failure(s)\n", harness_failures);
-    return harness_failures ? 1 : 0;
+    return harness_finish(&fmus, "fmu_cycles");
 }

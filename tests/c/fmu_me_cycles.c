@@ -111,31 +111,20 @@ static bool euler_steps(const me_view *me, fmi2Component c, unsigned variant, do
     return true;
 }
 
+/* euler_steps as the round trip takes it (harness_steps). */
+static bool steps_of_me(const void *me, fmi2Component c, unsigned variant, double *time, unsigned n, double *out)
+{
+    return euler_steps(me, c, variant, time, n, out);
+}
+
 static void state_round_trip(const me_view *me, fmi2Component c, unsigned variant, double *time)
 {
     const fmu_lib *lib = me->view->lib;
-    fmi2FMUstate original = NULL, restored = NULL;
-    EXPECT_STATUS(lib->GetFMUstate(c, &original), fmi2OK, "fmi2GetFMUstate");
-    size_t size = 0;
-    EXPECT_STATUS(lib->SerializedFMUstateSize(c, original, &size), fmi2OK, "fmi2SerializedFMUstateSize");
-    fmi2Byte *blob = malloc(size ? size : 1);
-    EXPECT_STATUS(lib->SerializeFMUstate(c, original, blob, size), fmi2OK, "fmi2SerializeFMUstate");
-    EXPECT_STATUS(lib->DeSerializeFMUstate(c, blob, size, &restored), fmi2OK, "fmi2DeSerializeFMUstate");
-    const size_t values = (size_t)REPEAT * me->view->n_outputs;
-    double *first = calloc(values + 1, sizeof(double)), *second = calloc(values + 1, sizeof(double));
-    const double start = *time;
-    const bool went_on = euler_steps(me, c, variant, time, REPEAT, first);
-    EXPECT_STATUS(lib->SetFMUstate(c, restored), fmi2OK, "fmi2SetFMUstate");
-    *time = start;
-    if (went_on && euler_steps(me, c, variant, time, REPEAT, second)) {
-        EXPECT_TRUE(memcmp(first, second, values * sizeof(double)) == 0,
-                    "continuation after fmi2SetFMUstate is bit-identical");
-    }
-    EXPECT_STATUS(lib->FreeFMUstate(c, &original), fmi2OK, "fmi2FreeFMUstate");
-    EXPECT_STATUS(lib->FreeFMUstate(c, &restored), fmi2OK, "fmi2FreeFMUstate");
-    free(first);
-    free(second);
-    free(blob);
+    harness_state saved = harness_state_round_trip(lib, c, steps_of_me, me, variant, time, REPEAT,
+                                                   me->view->n_outputs);
+    EXPECT_STATUS(lib->FreeFMUstate(c, &saved.original), fmi2OK, "fmi2FreeFMUstate");
+    EXPECT_STATUS(lib->FreeFMUstate(c, &saved.restored), fmi2OK, "fmi2FreeFMUstate");
+    free(saved.blob);
 }
 
 static void cycle(const me_view *me, unsigned index, unsigned steps)
@@ -222,32 +211,21 @@ static void error_paths(const me_view *me)
 
 int main(int argc, char **argv)
 {
-    const unsigned long cycles = option_value(argc, argv, "--cycles", 200);
-    const unsigned long steps = option_value(argc, argv, "--steps", 1000);
-    const char *folders[2];
-    const int n = positional(argc, argv, folders, 2);
-    if (n == 0) {
-        fprintf(stderr, "usage: %s [--cycles N] [--steps M] FMU_FOLDER [FMU_FOLDER]\n", argv[0]);
-        return 2;
-    }
-    static fmu_lib libs[2];
-    model_view views[2];
+    static harness_fmus fmus;
+    if (!harness_load(&fmus, argc, argv, 200, 2, "[--cycles N] [--steps M] FMU_FOLDER [FMU_FOLDER]")) return 2;
     me_view mes[2];
-    for (int i = 0; i < n; i++) {
-        if (!fmu_load(&libs[i], folders[i]) || !view_init(&views[i], &libs[i]) ||
-            !me_init(&mes[i], &views[i], EVENT_INDICATORS)) {
-            fprintf(stderr, "cannot load %s for model exchange\n", folders[i]);
+    for (int i = 0; i < fmus.n; i++) {
+        if (!me_init(&mes[i], &fmus.views[i], EVENT_INDICATORS)) {
+            fprintf(stderr, "cannot load %s for model exchange\n", fmus.libs[i].identifier);
             return 2;
         }
     }
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < fmus.n; i++) {
         const unsigned before = harness_failures;
-        for (unsigned long k = 0; k < cycles; k++) cycle(&mes[i], (unsigned)k, (unsigned)steps);
+        for (unsigned long k = 0; k < fmus.cycles; k++) cycle(&mes[i], (unsigned)k, (unsigned)fmus.steps);
         error_paths(&mes[i]);
-        printf("fmu_me_cycles: %s: %lu cycles x %lu steps + error paths: %s\n", libs[i].identifier, cycles, steps,
-               harness_failures == before ? "OK" : "FAILED");
+        printf("fmu_me_cycles: %s: %lu cycles x %lu steps + error paths: %s\n", fmus.libs[i].identifier, fmus.cycles,
+               fmus.steps, harness_failures == before ? "OK" : "FAILED");
     }
-    for (int i = 0; i < n; i++) fmu_unload(&libs[i]);
-    printf("fmu_me_cycles: %u failure(s)\n", harness_failures);
-    return harness_failures ? 1 : 0;
+    return harness_finish(&fmus, "fmu_me_cycles");
 }

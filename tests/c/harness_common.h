@@ -1,4 +1,6 @@
-/* Small helpers shared by the C harnesses: checked calls and argument parsing. */
+/* Small helpers shared by the C harnesses: checked calls and argument parsing;
+ * and what the cycle harnesses share (harness_common.c): their command line and
+ * the FMU-state round trip of a cycle. */
 #ifndef HARNESS_COMMON_H
 #define HARNESS_COMMON_H
 
@@ -7,6 +9,7 @@
 #include <string.h>
 
 #include "fmu_loader.h"
+#include "scenario.h"
 
 extern unsigned harness_failures;
 
@@ -72,5 +75,46 @@ static inline int positional(int argc, char **argv, const char **out, int capaci
     }
     return n;
 }
+
+/* ---- the cycle harnesses (harness_common.c) */
+
+/* The FMUs of a command line [--cycles N] [--steps M] FMU_FOLDER..., loaded,
+ * each with its view (scenario.h). Large: give it static storage. */
+typedef struct {
+    unsigned long cycles, steps;
+    int n;
+    fmu_lib libs[MAX_FOLDERS];
+    model_view views[MAX_FOLDERS];
+} harness_fmus;
+
+/* --cycles (default default_cycles), --steps (default 1000), and at most
+ * `capacity` FMU folders loaded; false after printing "usage: HARNESS usage"
+ * or the folder that does not load. */
+bool harness_load(harness_fmus *fmus, int argc, char **argv, unsigned long default_cycles, int capacity,
+                  const char *usage);
+
+/* Unloads the FMUs and prints "<harness>: N failure(s)": the exit status. */
+int harness_finish(harness_fmus *fmus, const char *harness);
+
+/* n steps of a cycle from *time with the inputs of `variant`, the outputs of
+ * each step into a row of out when out is not NULL; false when the model
+ * ended the run. `harness` is the harness's own view of the model. */
+typedef bool harness_steps(const void *harness, fmi2Component c, unsigned variant, double *time, unsigned n,
+                           double *out);
+
+/* An FMU state got, its serialization (blob, size bytes) and the state deserialized from it. */
+typedef struct {
+    fmi2FMUstate original, restored;
+    fmi2Byte *blob;
+    size_t size;
+} harness_state;
+
+/* The FMU state of instance c got, serialized and deserialized; `repeat`
+ * steps from *time, the deserialized state set back and the same steps again,
+ * whose n_outputs outputs a step must be bit-identical (when the model ran
+ * both). The states and the blob are the caller's to use and free. */
+harness_state harness_state_round_trip(const fmu_lib *lib, fmi2Component c, harness_steps *steps,
+                                       const void *harness, unsigned variant, double *time, unsigned repeat,
+                                       size_t n_outputs);
 
 #endif
