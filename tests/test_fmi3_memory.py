@@ -1,10 +1,11 @@
 """Memory errors, leaks and undefined behaviour of the FMI 3.0 editions
 (docs/ROBUSTNESS.md, part 6): tests/c/fmu3_cycles.c runs co-simulation and
-model-exchange cycles of each 3.0 FMU (whole arrays in and out, FMU state taken,
-serialized, restored and freed) and refused calls, under valgrind memcheck on the
-FMUs under test and built with -fsanitize=address,undefined (harness and FMU
-binaries, build-asan/). Counts: ROBUSTNESS_VALGRIND_CYCLES / _STEPS (default 10 x 200),
-ROBUSTNESS_ASAN_CYCLES / _STEPS (default 50 x 500)."""
+model-exchange cycles of each 3.0 FMU (whole arrays in and out, an output array's
+derivatives, FMU state taken, serialized, restored and freed) and refused calls,
+under valgrind memcheck on the FMUs under test and built with
+-fsanitize=address,undefined (harness and FMU binaries, build-asan/). Counts:
+ROBUSTNESS_VALGRIND_CYCLES / _STEPS (default 10 x 200), ROBUSTNESS_ASAN_CYCLES /
+_STEPS (default 50 x 500)."""
 import os
 import subprocess
 
@@ -15,7 +16,8 @@ from fmu_fixtures import build_harnesses, harness_path
 from orchestration.fmus import FMUS
 from test_memory import ASAN_ENVIRONMENT, VALGRIND, _count, _has_gcc_sanitizers, _valgrind, _valgrind_summary
 
-# per FMU: the parameter array read and written in initialization, the input set and the output read each step
+# per FMU: the parameter array read and written in initialization, the input set and the output (one with a
+# derivative) read with its derivatives each step
 ARRAYS = {"SpacecraftPlant": ("J", "M_c", "Lambda"), "AttitudeController": ("J", "Phi", "M_c"),
           "AttitudeLoop": ("plant.J", None, "plant.Lambda")}
 

@@ -1,14 +1,16 @@
 /* Memory workload of the FMI 3.0 editions for valgrind and ASan (docs/ROBUSTNESS.md):
  * dlopens an unpacked 3.0 FMU's binary and runs co-simulation and model-exchange
  * cycles: instantiate, whole arrays read and written in initialization, steps with
- * an input array set and an output array read, an FMU state taken, serialized,
- * deserialized, restored and freed, terminate, free; then refused calls (a wrong
- * nValues, NaN in an element, a forged blob) on an instance freed in the error state.
+ * an input array set and an output array and its derivatives (into a buffer of
+ * exactly their size) read, an FMU state taken, serialized, deserialized, restored
+ * and freed, terminate, free; then refused calls (a wrong nValues, NaN in an
+ * element, a forged blob) on an instance freed in the error state.
  *
  *   fmu3_cycles --cycles N --steps M FOLDER IDENTIFIER TOKEN PARAMETER INPUT OUTPUT
  *
- * PARAMETER, INPUT and OUTPUT are Float64 arrays as vr:count (INPUT "-": none), read
- * by the caller from the FMU's modelDescription.xml. Exit status 0 when every call
+ * PARAMETER, INPUT and OUTPUT (an output with a derivative) are Float64 arrays as
+ * vr:count (INPUT "-": none), read by the caller from the FMU's
+ * modelDescription.xml. Exit status 0 when every call
  * gave the status expected. No part of the FMU's sources is used. */
 #include <dlfcn.h>
 #include <stdio.h>
@@ -23,7 +25,7 @@
     X(FreeFMUState) X(SerializedFMUStateSize) X(SerializeFMUState) X(DeserializeFMUState) X(UpdateDiscreteStates) \
     X(EnterContinuousTimeMode) X(GetNumberOfContinuousStates) X(GetNumberOfEventIndicators) \
     X(GetContinuousStates) X(SetContinuousStates) X(GetContinuousStateDerivatives) X(GetEventIndicators) \
-    X(SetTime) X(CompletedIntegratorStep)
+    X(SetTime) X(CompletedIntegratorStep) X(GetOutputDerivatives)
 
 typedef struct {
 #define FIELD(NAME) fmi3##NAME##TYPE *NAME;
@@ -94,7 +96,8 @@ static void co_simulation_cycle(const api *f, const char *token, int steps, arra
         return;
     }
     initialize(f, instance, parameter);
-    double in[16] = {0}, out[16];
+    double in[16] = {0}, out[16], *rates = malloc(output.count * sizeof *rates);
+    const fmi3Int32 first_order = 1;
     const double h = 0.01;
     for (int k = 0; k < steps; k++) {
         fmi3Boolean event, terminate, early;
@@ -103,8 +106,10 @@ static void co_simulation_cycle(const api *f, const char *token, int steps, arra
         if (input.count) CHECK(f->SetFloat64(instance, &input.vr, 1, in, input.count), fmi3OK);
         CHECK(f->DoStep(instance, k * h, h, fmi3True, &event, &terminate, &early, &last), fmi3OK);
         CHECK(f->GetFloat64(instance, &output.vr, 1, out, output.count), fmi3OK);
+        CHECK(f->GetOutputDerivatives(instance, &output.vr, 1, &first_order, rates, output.count), fmi3OK);
         if (k == steps / 2) state_round_trip(f, instance);
     }
+    free(rates);
     CHECK(f->Terminate(instance), fmi3OK);
     f->FreeInstance(instance);
 }
