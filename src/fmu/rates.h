@@ -1,5 +1,5 @@
-/* Input and output derivatives of co-simulation (FMI 2.0 4.2.1, FMI 3.0
- * fmi3SetInputDerivatives/fmi3GetOutputDerivatives) in no edition's terms:
+/* Input and output derivatives of co-simulation (FMI 2.0 4.2.1; FMI 3.0 has
+ * fmi3GetOutputDerivatives, but no input derivatives) in no edition's terms:
  * the first time derivative of the variables whose table entry has a rate.
  * An input's rate is the importer's slope of it over the next step (the
  * model interpolates value + rate (t - t_k)); it is 0 again after every step.
