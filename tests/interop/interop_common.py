@@ -16,7 +16,10 @@ the same FMUs. This module holds what they share:
   reads and writes Enumerations with fmi2Get/SetInteger;
 * ``closed_loop_export``: the closed loop as a scenario folder and what
   ``attitude-fmu export`` makes of it for an engine (the .ssp, Maestro's multi-model);
-* ``isolated``: a call in a process of its own, for an engine that may abort its process.
+* ``isolated``: a call in a process of its own, for an engine that may abort its process;
+* for the FMI 3.0 editions (fmus/fmi3/): ``fmu3``, a scenario's parameters as 3.0 arrays
+  (``scenario_arrays``), the project's FMI 2.0 master run of a shipped scenario
+  (``master_run``) and ``assert_like_master``.
 
 A trajectory is a dict ``{"time": array, "<variable>": array, ...}`` with one row per
 communication point t_k = k*H, k = 0..N (an engine that cannot observe t_0 returns
@@ -530,3 +533,57 @@ def scratch_dir(prefix: str) -> Path:
         if os.environ.get("INTEROP_KEEP_SCRATCH") != "1":
             atexit.register(shutil.rmtree, _SCRATCH[0], True)
     return Path(tempfile.mkdtemp(prefix=f"{prefix}-", dir=_SCRATCH[0]))
+
+
+# ------------------------------------------------------------------ FMI 3.0 editions
+
+#: the attitude (rad, the rotation angle between the two quaternions) and the torque
+#: (relative to its largest magnitude) of a 3.0 edition in an engine against the 2.0
+#: master: the same arithmetic in the same order, written at full precision, so only
+#: rounding differences are allowed, as between the editions (tests/test_fmi3_editions.py)
+FMI3_TOL = 1e-12
+
+
+def fmu3(name: str) -> Path:
+    """Path of the FMI 3.0 edition of FMU `name`; skips, naming the places searched, when
+    it has not been built."""
+    try:
+        return fmu_path(name, fmi_version=3)
+    except FileNotFoundError as missing:
+        pytest.skip(str(missing))
+
+
+def scenario_arrays(values: dict, path: Path) -> dict:
+    """Start values {NAME[i]: x} of the 2.0 edition (a scenario's parameters, converted
+    by the master) as the 3.0 edition `path` takes them: {NAME: [every element]}."""
+    from test_fmi3_editions import as_arrays
+    return as_arrays(values, model_description(path))
+
+
+def master_run(name: str, stop_time: float | None = None):
+    """The project's master (FMI 2.0 editions, the scenario's Gauss-Seidel ordering) on
+    shipped scenario `name` up to `stop_time` (None: the scenario's), every communication
+    point recorded, or up to where it stops (a discard): the reference of every 3.0 run."""
+    from orchestration import SimulationStopped, simulate
+    try:
+        return simulate(name, stop_time=stop_time, record_interval=1).values
+    except SimulationStopped as stopped:
+        return stopped.result.values
+
+
+def assert_like_master(engine: str, name: str, times, lambdas, torques, reference):
+    """An engine's 3.0 trajectory (rows: times, quaternions Lambda, torques M_c) equals the
+    master's `reference` at every communication point the engine reached: the times to
+    1e-9 s, the attitude and the torque to FMI3_TOL."""
+    from test_attitude_loop import angle_between
+    rows = len(times)
+    assert 0 < rows <= len(reference), f"{engine} on {name}: {rows} rows, the master {len(reference)}"
+    reference = reference[:rows]
+    assert np.allclose(times, reference["time"], rtol=0, atol=1e-9), f"{engine} on {name}: times"
+    lambda2 = np.column_stack([reference[f"Lambda[{i}]"] for i in VEC4])
+    torque2 = np.column_stack([reference[f"M_c[{i}]"] for i in VEC3])
+    angle = np.max(angle_between(np.asarray(lambdas), lambda2))
+    torque = np.max(np.abs(np.asarray(torques) - torque2)) / np.max(np.abs(torque2))
+    assert angle <= FMI3_TOL and torque <= FMI3_TOL, \
+        f"{engine} on {name}: attitude {angle:.2e} rad, torque {torque:.2e} (relative) from the master"
+    assert np.ptp(lambda2[:, 0]) > 1e-3, f"{name}: the attitude does not move"
