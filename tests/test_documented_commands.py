@@ -63,9 +63,15 @@ class Rule:
 
 RULES = [
     # engines: what the export command writes, run in each engine
-    Rule(r"OMSIMULATOR|libOMSimulator|from OMSimulator", "needs OMSimulator, built from its "
-         "sources (no registry serves it): tests/interop/test_interop_omsimulator.py runs these "
-         "when OMSIMULATOR names it", skip=True),
+    Rule(r"OMSIMULATOR|libOMSimulator|from OMSimulator|^/opt/tools/omsimulator/", "needs OMSimulator, "
+         "built from its sources (no registry serves it): tests/interop/test_interop_omsimulator.py "
+         "runs these when OMSIMULATOR names it", skip=True),
+    Rule(r"^git clone --branch v0\.0\.39 |^scripts/build-fmusim\.sh |^/opt/tools/fmusim/",
+         "fmusim: its sources come from GitHub, which CI cannot reach, and no registry serves it; "
+         "tests/interop/test_interop_fmusim.py runs fmusim when FMUSIM names it",
+         "docs/INTEROP.md", skip=True),
+    Rule(r"mm3\.json -output=", "Maestro refuses the FMI 3.0 editions (\"Enumeration not "
+         "supported\"), as the text says", "docs/INTEROP.md", status=1),
     Rule(r"^CosimExecution\.from_ssp_file", "one line of the libcosim snippet of "
          "docs/INTEROP.md, which runs as written", "README.md", skip=True),
     Rule(r'^"\$ECOS" (simulate --path \S+ --stepSize 0\.1) --stopTime 2000',
