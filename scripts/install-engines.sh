@@ -8,7 +8,8 @@
 # registries (PyPI, Maven Central, Debian apt); nothing is downloaded from elsewhere.
 # Idempotent: every step checks first and does nothing when already done.
 #
-#   PyPI   : fmpy==0.3.32, numpy, pytest, libcosimpy==0.0.6 (libcosim), ecospy==0.7.2 (Ecos)
+#   PyPI   : fmpy==0.3.32, numpy, scipy (the attitude comparisons of the FMI 3.0 tests), pytest,
+#            libcosimpy==0.0.6 (libcosim), ecospy==0.7.2 (Ecos)
 #   Debian : libtbb12 (needed by Ecos' native library), a Java >= 11 runtime and maven if absent
 #   Maven  : org.into-cps.maestro:maestro:3.1.1:jar:jar-with-dependencies (single artifact)
 #
@@ -40,13 +41,13 @@ apt_install() {
 
 # ---------------------------------------------------------------- Python packages
 log "python: $PY ($("$PY" --version 2>&1))"
-PIP_PKGS=(fmpy==0.3.32 numpy pytest libcosimpy==0.0.6 ecospy==0.7.2)
+PIP_PKGS=(fmpy==0.3.32 numpy scipy pytest libcosimpy==0.0.6 ecospy==0.7.2)
 if "$PY" - <<'EOF' >/dev/null 2>&1
 import importlib.metadata as m
 want = {"fmpy": "0.3.32", "libcosimpy": "0.0.6", "ecospy": "0.7.2"}
 for name, ver in want.items():
     assert m.version(name) == ver, name
-import numpy, pytest  # noqa: F401
+import numpy, pytest, scipy  # noqa: F401
 EOF
 then
     log "python packages already installed"
