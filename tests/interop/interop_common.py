@@ -78,6 +78,18 @@ def require_engine(available: bool, reason: str):
     pytest.skip(reason)
 
 
+def executable_named_by(variable: str, what: str) -> Path:
+    """The executable the environment variable `variable` names, for an engine built from
+    its sources (no registry serves it, so CI has none): skips when the variable is not
+    set, fails when it names no executable file."""
+    path = os.environ.get(variable)
+    if not path:
+        pytest.skip(f"{variable} ({what}) not set")
+    if not (Path(path).is_file() and os.access(path, os.X_OK)):
+        pytest.fail(f"{variable}={path} is not an executable file")
+    return Path(path)
+
+
 def import_engine(module: str, reason: str):
     """pytest.importorskip(module), except that when engines_required() a missing engine
     is an error (an ImportError at collection) rather than a skip."""

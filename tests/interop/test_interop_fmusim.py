@@ -21,7 +21,6 @@ skipped otherwise, also in CI. fmusim runs one FMU, so the closed loop is Attitu
 
 from __future__ import annotations
 
-import os
 import re
 import subprocess
 from pathlib import Path
@@ -39,12 +38,7 @@ RECORDED = ("plant.Lambda", "controller.M_c")
 
 
 def fmusim() -> Path:
-    path = os.environ.get("FMUSIM")
-    if not path:
-        pytest.skip("FMUSIM (the Reference FMUs' fmusim executable) not set")
-    if not (Path(path).is_file() and os.access(path, os.X_OK)):
-        pytest.fail(f"FMUSIM={path} is not an executable file")
-    return Path(path)
+    return ic.executable_named_by("FMUSIM", "the Reference FMUs' fmusim executable")
 
 
 def literal(value) -> str:
@@ -122,7 +116,8 @@ def test_fmusim_stops_at_the_native_discard_report(tmp_path):
 def test_fmusim_ends_the_gimbal_lock_scenario_at_the_controllers_warning(tmp_path):
     process, result = loop_run("gimbal-lock-euler", tmp_path)
     log = process.stdout + process.stderr
-    assert process.returncode == 1 and re.search(r"\[Warning\] gamma .* beyond gammaMax.* at t = 57\.4 s", log), log
+    warning = re.search(r"\[Warning\] gamma .* beyond gammaMax.* at t = 57\.4 s", log)
+    assert process.returncode == 1 and warning, log
     reference = ic.master_run("gimbal-lock-euler")
     assert reference["time"][-1] == pytest.approx(57.4) and result["time"][-1, 0] == pytest.approx(57.3)
     ic.assert_like_master("fmusim", "gimbal-lock-euler", result["time"][:, 0], result["plant.Lambda"],

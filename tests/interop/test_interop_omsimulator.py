@@ -38,12 +38,7 @@ MISSING_SCHEMA = "could not load the ssd schema file"
 
 
 def omsimulator() -> Path:
-    path = os.environ.get("OMSIMULATOR")
-    if not path:
-        pytest.skip("OMSIMULATOR (the OMSimulator executable) not set")
-    if not (Path(path).is_file() and os.access(path, os.X_OK)):
-        pytest.fail(f"OMSIMULATOR={path} is not an executable file")
-    return Path(path)
+    return ic.executable_named_by("OMSIMULATOR", "the OMSimulator executable")
 
 
 def library(executable: Path) -> Path:
