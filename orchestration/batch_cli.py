@@ -105,8 +105,8 @@ def add_interface_options(parser):
                         help=f"model exchange: the solver's relative tolerance (default {DEFAULT_RTOL:g})")
     parser.add_argument("--fmi", type=int, choices=FMI_VERSIONS, metavar="2|3",
                         help="the edition of the project's FMUs the scenario runs: FMI 2.0 (fmus/) or "
-                             "3.0 (fmus/fmi3/; co-simulation, --coupling hold under --engine master); "
-                             "default: the scenario's own FMUs as they are, else 2")
+                             "3.0 (fmus/fmi3/; the two-FMU master then couples by hold only); default: "
+                             "the FMUs the scenario holds as they are, else 2")
 
 
 def add_coupling_options(parser, batch):

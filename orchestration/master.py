@@ -80,8 +80,7 @@ from .fmus import MODELS, fmu_path
 from .interfaces import COUPLINGS, ENGINES, FMI_VERSIONS, INTERFACES
 from .scenario import ORDERINGS, load_scenario
 
-STATUSES = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
-STATUS_NAMES = tuple(f"fmi2{status}" for status in STATUSES)
+STATUSES = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")   # fmi2OK, fmi3OK, ...
 
 
 def status_name(function, status):
@@ -649,6 +648,8 @@ class _Instance:
     exchange; the library loaded once), its callbacks and log route, the C functions the loop
     calls and the worst status of the current run."""
 
+    standard = "fmi2"   # the prefix of the FMI functions (fmi3.Instance3: "fmi3")
+
     def __init__(self, name, model, fmu_class=FMU2Slave):
         self.name = name
         self.model = model
@@ -679,8 +680,6 @@ class _Instance:
         self.get_real, self.set_real, self.do_step, self.get_derivatives, self.set_derivatives = (
             dll[function] for function in ("fmi2GetReal", "fmi2SetReal", "fmi2DoStep",
                                            "fmi2GetRealOutputDerivatives", "fmi2SetRealInputDerivatives"))
-
-    standard = "fmi2"
 
     def start_run(self, messages):
         """Route the instance's log to `messages` and make it ready to set up: instantiated
