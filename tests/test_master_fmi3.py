@@ -8,6 +8,7 @@ import json
 import math
 import re
 import shutil
+import tracemalloc
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -207,16 +208,30 @@ def test_a_serial_sweep_with_fmi3_gives_the_rows_of_fmi2(tmp_path, capsys):
             assert abs(float(row3[column]) - float(row2[column])) <= TOLERANCE, column
 
 
-def test_the_loop_is_built_once_and_allocation_free_for_fmi3():
-    """The 3.0 instances' loop calls take only ctypes arguments made once (or none)."""
-    with Master(load_scenario("problem1-euler"), fmi=3) as master:
-        master.run(stop_time=1.0)
+@pytest.mark.parametrize("staged", [False, True])
+def test_the_fmi3_loop_allocates_nothing_that_lasts(staged, tmp_path):
+    """As for 2.0 (tests/test_master.py): traced memory between two points late in a long
+    run does not grow, with whole arrays moved straight or (staged: the connections
+    reversed) through the staging buffers."""
+    scenario = (scenario_of_fmi3_fmus(tmp_path, reverse_connections=True) if staged
+                else load_scenario("paper-tracking"))
+    samples = []
+
+    def progress(done, total):
+        if done in (total // 4, 3 * total // 4):
+            samples.append(tracemalloc.get_traced_memory()[0])
+
+    with Master(scenario, fmi=3) as master:
+        tracemalloc.start()
+        try:
+            master.run(record_interval=40000, progress=progress)
+        finally:
+            tracemalloc.stop()
         (loop,) = master._loops.values()
-        for function, arguments, _ in loop.record_and_step:
-            assert all(not isinstance(a, (int, float, list, np.ndarray)) for a in arguments), function
-        calls = [id(arguments) for _, arguments, _ in loop.record_and_step]
-        master.run(stop_time=1.0)
-        assert [id(arguments) for _, arguments, _ in loop.record_and_step] == calls
+        names = [getattr(function, "__name__", "") for function, _, _ in loop.step]
+    assert ("gather" in names and "scatter" in names) == staged
+    assert len(samples) == 2
+    assert samples[1] - samples[0] < 1024       # bytes, over half the run
 
 
 @pytest.mark.parametrize("overrides, named", [
