@@ -3,7 +3,7 @@ master. Inside its step the loop FMU makes the master's Gauss–Seidel exchange 
 loopStep, so with loopStep = H it does the arithmetic of orchestration.simulate at H.
 
 - fmpy validates it (its sources/ compile alone: tests/test_platforms.py).
-- problem1-euler, problem2-quaternion and paper-tracking (50 s): the loop FMU run by
+- problem1-euler, problem2-quaternion and paper-tracking, to their stop times: the loop FMU run by
   fmpy.simulate_fmu at step H with loopStep = H matches the two-FMU run at H to 1e-12 rad,
   under each coupling (hold, derivatives, extrapolate) in both.
 - A communication step of 10 H with loopStep = H gives the same attitude at the common
@@ -32,7 +32,7 @@ from single_fmu import SingleFmu, vector
 
 LOOP = "AttitudeLoop"
 ATTITUDE_TOLERANCE = 1e-12  # rad
-SCENARIOS = {"problem1-euler": None, "problem2-quaternion": None, "paper-tracking": 50.0}  # stop time, s
+SCENARIOS = {"problem1-euler": None, "problem2-quaternion": None, "paper-tracking": None}  # stop time, s
 
 
 @pytest.fixture(scope="module")

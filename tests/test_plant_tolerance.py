@@ -94,7 +94,21 @@ def test_without_a_tolerance_the_plant_takes_fixed_rk4_steps():
     fmu.free()
 
 
-@pytest.mark.parametrize("tolerance", [0.0, -1e-6, 1.0, float("nan")])
+def test_a_tolerance_of_0_is_no_tolerance():
+    """OMSimulator passes toleranceDefined with tolerance 0 (and stops on a warning):
+    fixed RK4 steps."""
+    fmu = Instance(PLANT)
+    assert fmu.dll.fmi2SetupExperiment(fmu.c, 1, 0.0, 0.0, 0, 0.0) == fmi2OK
+    assert fmu.enter() == fmi2OK and fmu.set({"internalStep": 0.03}) == fmi2OK and fmu.exit() == fmi2OK
+    assert fmu.step(0.0, 0.1) == fmi2OK
+    steps = ctypes.c_int()
+    vr = (ctypes.c_uint * 1)(fmu.vr("internalSteps"))
+    assert fmu.dll.fmi2GetInteger(fmu.c, vr, 1, ctypes.byref(steps)) == fmi2OK
+    assert steps.value == 4
+    fmu.free()
+
+
+@pytest.mark.parametrize("tolerance", [-1e-6, 1.0, float("nan")])
 def test_a_tolerance_outside_0_1_is_refused(tolerance):
     fmu = Instance(PLANT)
     mark = fmu.mark()

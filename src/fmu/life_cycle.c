@@ -34,6 +34,11 @@ fmu_status life_cycle_setup_experiment(fmu_instance *instance, bool tolerance_de
                                        double start_time, bool stop_time_defined, double stop_time,
                                        const char *function)
 {
+    if (tolerance_defined && tolerance == 0.0) {
+        /* OMSimulator passes toleranceDefined with tolerance 0, and stops on a warning */
+        instance_log(instance, FMU_OK, "%s: tolerance = 0 taken as no tolerance (fixed steps)", function);
+        tolerance_defined = false;
+    }
     if (tolerance_defined && !(isfinite(tolerance) && tolerance > 0.0 && tolerance < 1.0)) {
         instance_log(instance, FMU_ERROR, "%s: tolerance = %g must lie in (0, 1)", function, tolerance);
         return instance_status(instance, FMU_ERROR);

@@ -5,8 +5,8 @@ const char *const LOG_CATEGORY_NAMES[LOG_CATEGORY_COUNT] = {
 };
 
 const char *const LOG_CATEGORY_DESCRIPTIONS[LOG_CATEGORY_COUNT] = {
-    "calls that returned fmi2Warning (always logged)",
-    "calls that returned fmi2Discard (always logged)",
-    "calls that returned fmi2Error (always logged)",
+    "calls that returned a warning (always logged)",
+    "calls that returned a discard (always logged)",
+    "calls that returned an error (always logged)",
     "call trace and model details (with loggingOn only)",
 };

@@ -10,7 +10,7 @@
 
 enum { MAX_SUBSTEPS_PER_CALL = 10000000 };
 
-/* *count = ceil(step / longest), at least 1, a quotient within 1e-12 of a whole
+/* *count = ceil(step / longest), at least 1, a quotient within 1e-6 of a whole
  * number taken as that number; `name` is the parameter that gives `longest`
  * (s). False, logged as an error, above MAX_SUBSTEPS_PER_CALL. */
 bool substep_count(const fmu_instance *instance, const char *name, double step, double longest, int *count);

@@ -125,7 +125,9 @@ def run_api(library_path: str, archive: str, parameters: dict, stop_time: float,
             result_file: str) -> tuple[dict, list]:
     """OMSimulator's C API on the archive: import, instantiate, initialize, read back
     `parameters` ({instance: {variable: SSV type}}), simulate to stop_time into
-    result_file. Returns (read-back, the log messages). For ic.isolated."""
+    result_file. Returns (read-back, the log messages). For ic.isolated; its temporary
+    folders go beside result_file (OMSimulator makes them in the working directory)."""
+    os.chdir(os.path.dirname(result_file))
     oms = ctypes.CDLL(library_path)
     messages = []
     callback = ctypes.CFUNCTYPE(None, ctypes.c_int, ctypes.c_char_p)(
@@ -182,8 +184,9 @@ def run_python_api(package_folder: str, archive: str, parameters: dict, step: fl
     """OMSimulator 3's Python API (its package in `package_folder`) on the archive: SSP,
     instantiate, the fixed step (this API does not read FixedStepMaster), initialize, read
     back `parameters` ({instance: [variable]}), simulate. Returns the read-back. For
-    ic.isolated."""
+    ic.isolated; its temporary folders go beside result_file."""
     import sys
+    os.chdir(os.path.dirname(result_file))
     sys.path.insert(0, package_folder)
     from OMSimulator import SSP, CRef
     model = SSP(archive)
