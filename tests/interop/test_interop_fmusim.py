@@ -5,8 +5,7 @@ Runs when the environment variable FMUSIM names the fmusim executable (it is not
 package registries; scripts/build-fmusim.sh builds it, docs/INTEROP.md says how);
 skipped otherwise, also in CI. fmusim runs one FMU, so the closed loop is AttitudeLoop.
 
-- problem1-euler (2000 s) and paper-tracking (its first 50 s, as tests/test_attitude_loop.py
-  runs it: later the loop FMU itself leaves the master's run, docs/INTEROP.md):
+- problem1-euler (2000 s) and paper-tracking (400 s):
   `fmusim --interface-type cs` of the 3.0 AttitudeLoop with the scenario's parameters (its
   arrays given whole: `--start-value plant.J "1500 30 ..."`) at the scenario's step gives
   the project's FMI 2.0 master run (two FMUs, Gauss-Seidel) to ic.FMI3_TOL at every
