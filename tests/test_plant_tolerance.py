@@ -83,28 +83,15 @@ def test_on_a_fast_motion_the_steps_meet_the_tolerance():
     assert 1 < counts[0] < counts[1], counts
 
 
-def test_without_a_tolerance_the_plant_takes_fixed_rk4_steps():
+@pytest.mark.parametrize("tolerance_defined", [False, True])
+def test_without_a_tolerance_the_plant_takes_fixed_rk4_steps(tolerance_defined):
+    """Also with toleranceDefined and tolerance 0, as OMSimulator sets up an experiment
+    (it stops on a warning, so that is fmi2OK)."""
     fmu = Instance(PLANT)
-    assert fmu.initialize({"internalStep": 0.03}) == fmi2OK
-    assert fmu.step(0.0, 0.1) == fmi2OK
-    steps = ctypes.c_int()
-    vr = (ctypes.c_uint * 1)(fmu.vr("internalSteps"))
-    assert fmu.dll.fmi2GetInteger(fmu.c, vr, 1, ctypes.byref(steps)) == fmi2OK
-    assert steps.value == 4
-    fmu.free()
-
-
-def test_a_tolerance_of_0_is_no_tolerance():
-    """OMSimulator passes toleranceDefined with tolerance 0 (and stops on a warning):
-    fixed RK4 steps."""
-    fmu = Instance(PLANT)
-    assert fmu.dll.fmi2SetupExperiment(fmu.c, 1, 0.0, 0.0, 0, 0.0) == fmi2OK
+    assert fmu.dll.fmi2SetupExperiment(fmu.c, tolerance_defined, 0.0, 0.0, 0, 0.0) == fmi2OK
     assert fmu.enter() == fmi2OK and fmu.set({"internalStep": 0.03}) == fmi2OK and fmu.exit() == fmi2OK
     assert fmu.step(0.0, 0.1) == fmi2OK
-    steps = ctypes.c_int()
-    vr = (ctypes.c_uint * 1)(fmu.vr("internalSteps"))
-    assert fmu.dll.fmi2GetInteger(fmu.c, vr, 1, ctypes.byref(steps)) == fmi2OK
-    assert steps.value == 4
+    assert fmu.get_integer("internalSteps") == (fmi2OK, 4)
     fmu.free()
 
 
