@@ -77,7 +77,7 @@ fmi3Status fmi3GetOutputDerivatives(fmi3Instance instance, const fmi3ValueRefere
     }
     fmu_status status = FMU_OK;
     for (size_t k = 0, offset = 0; k < nValueReferences; k++) {
-        const size_t n = array_length(INSTANCE->model->info, valueReferences[k]);
+        const size_t n = instance_array_length(INSTANCE, valueReferences[k]);
         unsigned elements[ARRAY_MAX_ELEMENTS];
         int element_orders[ARRAY_MAX_ELEMENTS];
         for (size_t e = 0; e < n; e++) {

@@ -45,7 +45,7 @@ static size_t values_of(fmu_instance *instance, fmi3ValueReference vr, value_typ
     case EVENT_INDICATORS: return info->n_event_indicators;
     case TABLE_VARIABLE: break;
     }
-    const size_t length = array_length(info, vr);
+    const size_t length = instance_array_length(instance, vr);
     if (length > 0 && info->variables[vr].type == TABLE_TYPE[type]) return length;
     instance_log(instance, FMU_ERROR, "%s: value reference %u is not a%s %s variable of %s", function, vr,
                  type == INT32 || type == INT64 ? "n" : "", TYPE_NAMES[type], info->model_identifier);

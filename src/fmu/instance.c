@@ -5,6 +5,8 @@
 
 #include "instance.h"
 
+#include "arrays.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -35,6 +37,21 @@ static bool find_states(fmu_instance *instance)
     return true;
 }
 
+/* The length of every array of the table, so that a call needs no name comparisons. */
+static bool find_arrays(fmu_instance *instance)
+{
+    const fmu_model_info *info = instance->model->info;
+    instance->array_lengths = calloc(info->n_variables + 1, sizeof(size_t));
+    if (!instance->array_lengths) return false;
+    for (size_t i = 0; i < info->n_variables; i++) instance->array_lengths[i] = array_length(info, i);
+    return true;
+}
+
+size_t instance_array_length(const fmu_instance *instance, size_t vr)
+{
+    return vr < instance->model->info->n_variables ? instance->array_lengths[vr] : 0;
+}
+
 fmu_instance *instance_create(const fmu_model *model, fmu_interface interface, const char *name,
                               instance_log_writer write_log, instance_callback logger, void *environment,
                               bool logging_on)
@@ -52,7 +69,8 @@ fmu_instance *instance_create(const fmu_model *model, fmu_interface interface, c
     instance->name = malloc(strlen(name) + 1);
     instance->data = calloc(1, model->info->data_size);
     instance->rollback = calloc(1, model->info->data_size);
-    if (!instance->name || !instance->data || !instance->rollback || !find_states(instance)) {
+    if (!instance->name || !instance->data || !instance->rollback || !find_states(instance) ||
+        !find_arrays(instance)) {
         instance_free(instance);
         return NULL;
     }
@@ -66,6 +84,7 @@ void instance_free(fmu_instance *instance)
     if (!instance) return;
     for (size_t i = 0; i < instance->n_saved_states; i++) free(instance->saved_states[i]);
     free(instance->saved_states);
+    free(instance->array_lengths);
     free(instance->derivative_offsets);
     free(instance->state_offsets);
     free(instance->rollback);

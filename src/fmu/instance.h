@@ -76,6 +76,7 @@ struct fmu_instance {
     bool rates_stale;           /* likewise for the output rates (rates.h) */
     void *data;                 /* model data: model->info->data_size bytes */
     void *rollback;             /* the data before the step under way */
+    size_t *array_lengths;      /* array_length() of every table index (arrays.h), found once */
     size_t n_states;            /* the FMU_STATE variables, in table order: */
     size_t *state_offsets;      /*   where each is in the data, */
     size_t *derivative_offsets; /*   and its derivative */
@@ -88,6 +89,9 @@ fmu_instance *instance_create(const fmu_model *model, fmu_interface interface, c
                               instance_log_writer write_log, instance_callback logger, void *environment,
                               bool logging_on);
 void instance_free(fmu_instance *instance);
+
+/* array_length(info, vr) of the instance's model (arrays.h), without comparing names. */
+size_t instance_array_length(const fmu_instance *instance, size_t vr);
 
 /* Start values of every variable from the table. */
 void instance_set_start_values(fmu_instance *instance);
