@@ -8,7 +8,7 @@ set(FMI2_HEADERS_DIR "" CACHE PATH "folder holding fmi2Functions.h (default: fmp
 set(FMU_OUTPUT_DIR "${CMAKE_CURRENT_SOURCE_DIR}/fmus" CACHE PATH "where the built .fmu files are written")
 option(ATTITUDE_SANITIZE "build with -fsanitize=address,undefined" OFF)
 option(ATTITUDE_TESTS "build the C test harnesses (tests/c)" OFF)
-# the win64 cross build of cmake/win64_binaries.cmake: the FMU shared libraries, no FMUs
+# the cross builds of cmake/cross_binaries.cmake: the FMU shared libraries, no FMUs
 option(ATTITUDE_FMU_BINARIES_ONLY "build only the FMU shared libraries, not the FMUs" OFF)
 
 # Python finds the headers in fmpy, draws the icons and packs the scenarios' .ssp archives.
@@ -143,6 +143,14 @@ function(add_fmu NAME)
     target_include_directories(${NAME} PRIVATE ${model_dirs} ${generated} ${FMI2_HEADERS_DIR})
     target_link_libraries(${NAME} PRIVATE attitude)
     set_target_properties(${NAME} PROPERTIES PREFIX "" OUTPUT_NAME ${NAME})
+    # the FMI 3.0 edition: the same model sources and table on the FMI 3.0 layer (a DLL is
+    # a RUNTIME output, its import library an ARCHIVE one)
+    add_library(${NAME}_fmi3 SHARED ${model_sources} $<TARGET_OBJECTS:fmi3_layer>)
+    target_include_directories(${NAME}_fmi3 PRIVATE ${model_dirs} ${generated} ${FMI2_HEADERS_DIR})
+    target_link_libraries(${NAME}_fmi3 PRIVATE attitude)
+    set(fmi3_binary ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmi3-binary)
+    set_target_properties(${NAME}_fmi3 PROPERTIES PREFIX "" OUTPUT_NAME ${NAME} LIBRARY_OUTPUT_DIRECTORY ${fmi3_binary}
+                          RUNTIME_OUTPUT_DIRECTORY ${fmi3_binary} ARCHIVE_OUTPUT_DIRECTORY ${fmi3_binary})
     if(ATTITUDE_FMU_BINARIES_ONLY)
         return()
     endif()
@@ -168,17 +176,31 @@ function(add_fmu NAME)
     # the FMU, and its flavour with Enumerations declared Integer (same binary)
     set(staging ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmu)
     set(staging_integer ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmu-integer-enumerations)
+    set(staging3 ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmu3)  # the FMI 3.0 edition's
     set(fmu ${FMU_OUTPUT_DIR}/${NAME}.fmu)
     set(fmu_integer ${FMU_OUTPUT_DIR}/integer-enumerations/${NAME}.fmu)
-    set(win64_dll "")
-    set(copy_win64_dll "")
+    # the libraries of the cross builds (cmake/cross_binaries.cmake), for each edition
+    # the ones of the platforms it names
     set(platforms ${FMI_PLATFORM})
-    if(TARGET win64_binaries)
-        string(APPEND platforms " win64")
-        set(win64_dll ${WIN64_BINARY_DIR}/${NAME}.dll)
-        set(copy_win64_dll COMMAND ${CMAKE_COMMAND} -E make_directory ${staging}/binaries/win64
-                           COMMAND ${CMAKE_COMMAND} -E copy ${win64_dll} ${staging}/binaries/win64/)
-    endif()
+    set(cross_libraries "")
+    set(copy_cross_libraries "")
+    set(cross3_libraries "")
+    set(copy_cross3_libraries "")
+    foreach(id ${CROSS_BUILDS})
+        set(library3 ${CROSS_${id}_DIR}/${NAME}/fmi3-binary/${NAME}${CROSS_${id}_SUFFIX})
+        set(folder3 ${staging3}/binaries/${CROSS_${id}_FMI3_PLATFORM})
+        list(APPEND cross3_libraries ${library3})
+        list(APPEND copy_cross3_libraries COMMAND ${CMAKE_COMMAND} -E make_directory ${folder3}
+                                          COMMAND ${CMAKE_COMMAND} -E copy ${library3} ${folder3}/)
+        if(CROSS_${id}_FMI2_PLATFORM)
+            set(library ${CROSS_${id}_DIR}/${NAME}${CROSS_${id}_SUFFIX})
+            set(folder ${staging}/binaries/${CROSS_${id}_FMI2_PLATFORM})
+            string(APPEND platforms " ${CROSS_${id}_FMI2_PLATFORM}")
+            list(APPEND cross_libraries ${library})
+            list(APPEND copy_cross_libraries COMMAND ${CMAKE_COMMAND} -E make_directory ${folder}
+                                             COMMAND ${CMAKE_COMMAND} -E copy ${library} ${folder}/)
+        endif()
+    endforeach()
     add_custom_command(
         OUTPUT ${fmu} ${fmu_integer}
         COMMAND ${CMAKE_COMMAND} -E rm -rf ${staging} ${staging_integer}
@@ -186,7 +208,7 @@ function(add_fmu NAME)
                 ${FMU_OUTPUT_DIR}/integer-enumerations
         COMMAND $<TARGET_FILE:${NAME}_model_description> ${staging}/modelDescription.xml ${source_names}
         COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}> ${staging}/binaries/${FMI_PLATFORM}/
-        ${copy_win64_dll}
+        ${copy_cross_libraries}
         COMMAND ${CMAKE_COMMAND} -E copy ${fmu_sources} ${fmu_headers} ${staging}/sources/
         COMMAND ${CMAKE_COMMAND} -E make_directory ${staging}/documentation
         COMMAND $<TARGET_FILE:${NAME}_model_documentation> ${staging}/documentation/index.html ${platforms}
@@ -203,23 +225,15 @@ function(add_fmu NAME)
                 ${CMAKE_COMMAND} -E tar cf ${fmu_integer} --format=zip modelDescription.xml model.png binaries
                 documentation sources
         DEPENDS ${NAME} ${NAME}_model_description ${NAME}_model_documentation ${fmu_sources} ${fmu_headers}
-                ${win64_dll} ${FMU_DOCUMENTATION} ${CMAKE_CURRENT_SOURCE_DIR}/README.md
+                ${cross_libraries} ${FMU_DOCUMENTATION} ${CMAKE_CURRENT_SOURCE_DIR}/README.md
                 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/draw_icon.py
         COMMENT "Packing ${fmu} and ${fmu_integer}"
         VERBATIM)
     add_custom_target(${NAME}_fmu ALL DEPENDS ${fmu} ${fmu_integer})
-    if(TARGET win64_binaries)
-        add_dependencies(${NAME}_fmu win64_binaries)
-    endif()
     install(FILES ${fmu} DESTINATION orchestration/_fmus)
     install(FILES ${fmu_integer} DESTINATION orchestration/_fmus/integer-enumerations)
 
-    # the FMI 3.0 edition: the same model sources and table on the FMI 3.0 layer
-    add_library(${NAME}_fmi3 SHARED ${model_sources} $<TARGET_OBJECTS:fmi3_layer>)
-    target_include_directories(${NAME}_fmi3 PRIVATE ${model_dirs} ${generated} ${FMI2_HEADERS_DIR})
-    target_link_libraries(${NAME}_fmi3 PRIVATE attitude)
-    set_target_properties(${NAME}_fmi3 PROPERTIES PREFIX "" OUTPUT_NAME ${NAME}
-                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmi3-binary)
+    # the FMI 3.0 edition's sources and description
     add_executable(${NAME}_model_description3 ${SRC}/fmi3/model_description.c ${SRC}/fmu/arrays.c
         ${DESCRIPTION_SOURCES} ${FMU_TABLE})
     target_include_directories(${NAME}_model_description3 PRIVATE ${model_dirs} ${generated} ${COMMON_INCLUDES})
@@ -230,7 +244,6 @@ function(add_fmu NAME)
         ${FMI2_HEADERS_DIR}/fmi3PlatformTypes.h)
     list(REMOVE_ITEM fmu3_headers ${SRC}/fmi2/fmi2_layer.h)
     file_names(source3_names ${fmu3_sources})
-    set(staging3 ${CMAKE_CURRENT_BINARY_DIR}/${NAME}/fmu3)
     set(fmu3 ${FMU_OUTPUT_DIR}/fmi3/${NAME}.fmu)
     add_custom_command(
         OUTPUT ${fmu3}
@@ -240,19 +253,24 @@ function(add_fmu NAME)
         COMMAND $<TARGET_FILE:${NAME}_model_description3> ${staging3}/modelDescription.xml
                 ${staging3}/sources/buildDescription.xml ${source3_names}
         COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${NAME}_fmi3> ${staging3}/binaries/${FMI3_PLATFORM}/
+        ${copy_cross3_libraries}
         COMMAND ${CMAKE_COMMAND} -E copy ${fmu3_sources} ${fmu3_headers} ${staging3}/sources/
         COMMAND ${CMAKE_COMMAND} -E chdir ${staging3}
                 ${CMAKE_COMMAND} -E tar cf ${fmu3} --format=zip modelDescription.xml binaries sources
-        DEPENDS ${NAME}_fmi3 ${NAME}_model_description3 ${fmu3_sources} ${fmu3_headers}
+        DEPENDS ${NAME}_fmi3 ${NAME}_model_description3 ${fmu3_sources} ${fmu3_headers} ${cross3_libraries}
         COMMENT "Packing ${fmu3}"
         VERBATIM)
     add_custom_target(${NAME}_fmu3 ALL DEPENDS ${fmu3})
+    foreach(id ${CROSS_BUILDS})
+        add_dependencies(${NAME}_fmu ${id}_binaries)
+        add_dependencies(${NAME}_fmu3 ${id}_binaries)
+    endforeach()
     install(FILES ${fmu3} DESTINATION orchestration/_fmus/fmi3)
 endfunction()
 
 set(ATTITUDE_FMU_NAMES SpacecraftPlant AttitudeController AttitudeLoop)
 if(NOT ATTITUDE_FMU_BINARIES_ONLY)
-    include(cmake/win64_binaries.cmake)
+    include(cmake/cross_binaries.cmake)
 endif()
 
 # the models' sources without their FMU's FMU_MODEL, shared by their FMUs and the loop

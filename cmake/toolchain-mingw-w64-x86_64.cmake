@@ -1,6 +1,7 @@
 # CMake toolchain file: cross-compile for 64-bit Windows with MinGW-w64
 # (Debian package gcc-mingw-w64-x86-64). The top-level build uses it for the
-# binaries/win64 DLLs of the FMUs (cmake/win64_binaries.cmake); by hand:
+# binaries/win64 and binaries/x86_64-windows DLLs of the FMUs
+# (cmake/cross_binaries.cmake); by hand:
 #   cmake -S . -B build-win64 -DCMAKE_TOOLCHAIN_FILE=cmake/toolchain-mingw-w64-x86_64.cmake \
 #         -DATTITUDE_FMU_BINARIES_ONLY=ON -DFMI2_HEADERS_DIR=<folder with fmi2Functions.h>
 set(CMAKE_SYSTEM_NAME Windows)

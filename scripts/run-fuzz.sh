@@ -37,7 +37,7 @@ command -v clang >/dev/null || { log "clang is not installed (apt-get install cl
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
     cmake -S "$ROOT" -B "$BUILD" -DCMAKE_C_COMPILER=clang -DPython3_EXECUTABLE="$PYTHON" \
           -DATTITUDE_SANITIZE=ON -DATTITUDE_TESTS=ON -DATTITUDE_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-          -DATTITUDE_WIN64=OFF -DFMU_OUTPUT_DIR="$BUILD/fmus" >/dev/null
+          -DATTITUDE_WIN64=OFF -DATTITUDE_AARCH64=OFF -DFMU_OUTPUT_DIR="$BUILD/fmus" >/dev/null
 fi
 cmake --build "$BUILD" -j"${FUZZ_BUILD_JOBS:-2}" --target "${TARGETS[@]}" >/dev/null
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set up the project on a fresh machine (Python 3.11, gcc, cmake):
 #   bash scripts/setup.sh          .venv with the package; building it writes fmus/*.fmu
-#                                  (with binaries/win64 from the MinGW-w64 cross compiler)
+#                                  (with binaries/win64 and x86_64-windows from MinGW-w64,
+#                                  aarch64-linux from gcc-aarch64-linux-gnu)
 #   bash scripts/setup.sh --test   the same plus what the test suite needs: pytest, the
 #                                  system packages of the memory, fuzz and Wine checks, and
 #                                  the third-party co-simulation engines of the interop tests
@@ -11,13 +12,14 @@ cd "$(dirname "$0")/.."
 for_tests=false
 if [[ "${1:-}" == "--test" ]]; then for_tests=true; fi
 
-# Debian packages, installed only when missing: the cross compiler of the win64
-# binaries; with --test also those of the memory and fuzz checks (valgrind, clang's
-# sanitizer and fuzzer runtime) and Wine, which runs the win64 binaries in the tests.
-# The engines' own come with scripts/install-engines.sh.
+# Debian packages, installed only when missing: the cross compilers of the win64 /
+# x86_64-windows and aarch64-linux binaries; with --test also those of the memory and
+# fuzz checks (valgrind, clang's sanitizer and fuzzer runtime), Wine and qemu-user,
+# which run the Windows and aarch64 binaries in the tests. The engines' own come with
+# scripts/install-engines.sh.
 install_system_packages() {
-    local wanted=(gcc-mingw-w64-x86-64)
-    if $for_tests; then wanted+=(valgrind clang libclang-rt-14-dev wine64); fi
+    local wanted=(gcc-mingw-w64-x86-64 gcc-aarch64-linux-gnu)
+    if $for_tests; then wanted+=(valgrind clang libclang-rt-14-dev wine64 qemu-user); fi
     local missing=()
     for package in "${wanted[@]}"; do
         dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")

@@ -560,9 +560,9 @@ def build_harnesses(variant, targets=("fmu_cycles", "fmu_me_cycles", "fmu_thread
     folder = build_folder(variant)
     _, _, options = BUILD_VARIANTS[variant]
     if not (folder / "CMakeCache.txt").is_file():
-        # the harnesses load linux64 binaries only: no win64 cross build
+        # the harnesses load linux64 binaries only: no cross builds
         subprocess.run(["cmake", "-S", str(REPOSITORY), "-B", str(folder), f"-DPython3_EXECUTABLE={sys.executable}",
-                        "-DATTITUDE_TESTS=ON", "-DATTITUDE_WIN64=OFF", f"-DFMU_OUTPUT_DIR={folder / 'fmus'}",
+                        "-DATTITUDE_TESTS=ON", "-DATTITUDE_WIN64=OFF", "-DATTITUDE_AARCH64=OFF", f"-DFMU_OUTPUT_DIR={folder / 'fmus'}",
                         *options],
                        check=True, capture_output=True, text=True)
     subprocess.run(["cmake", "--build", str(folder), "-j2", "--target", *targets],
