@@ -13,3 +13,7 @@ set(CMAKE_FIND_ROOT_PATH /usr/${CROSS_TRIPLET})
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
+
+# no fused multiply-add (GCC contracts a*b+c into one on aarch64, never on baseline
+# x86_64): each operation rounds as on x86_64, so both platforms give the same results
+set(CMAKE_C_FLAGS_INIT -ffp-contract=off)

@@ -7,8 +7,9 @@
 #   fmu3_cycles  the same for the FMI 3.0 editions, CS and ME
 #   fmu_threads  N instances in N threads against serial runs
 #   fuzz_state, fuzz_calls   libFuzzer targets (clang, -DATTITUDE_FUZZ=ON)
-# fmu_driver.c, the importer of every platform (LoadLibrary on Windows), is built
-# by tests/test_win64.py itself, natively and with MinGW-w64.
+# fmu_driver.c, the importer of every platform (LoadLibrary on Windows) and both
+# editions, is built by tests/test_win64.py and tests/test_fmi3_platforms.py
+# themselves: natively, with MinGW-w64 and for aarch64.
 #
 # With -DATTITUDE_FUZZ=ON (clang only, together with -DATTITUDE_SANITIZE=ON)
 # the FMU binaries themselves are instrumented for libFuzzer's coverage.
@@ -24,8 +25,10 @@ set(LOOP_FMU_FOLDER ${CMAKE_BINARY_DIR}/AttitudeLoop/fmu)
 set(LOOP_INTEGER_FMU_FOLDER ${CMAKE_BINARY_DIR}/AttitudeLoop/fmu-integer-enumerations)
 set(FMU_FOLDERS ${PLANT_FMU_FOLDER} ${CONTROLLER_FMU_FOLDER} ${LOOP_FMU_FOLDER} ${LOOP_INTEGER_FMU_FOLDER})
 
-add_library(fmu_harness STATIC fmu_loader.c shared_library.c scenario.c)
+add_library(fmu_harness STATIC fmu_loader.c fmu3_loader.c shared_library.c scenario.c)
 target_include_directories(fmu_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${FMI2_HEADERS_DIR})
+# fmi3FunctionTypes.h declares the preemption callbacks without a parameter list
+set_source_files_properties(fmu3_loader.c PROPERTIES COMPILE_OPTIONS -Wno-strict-prototypes)
 target_link_libraries(fmu_harness PUBLIC ${CMAKE_DL_LIBS} m)
 # a harness needs the staged FMU folders complete
 add_dependencies(fmu_harness SpacecraftPlant_fmu AttitudeController_fmu AttitudeLoop_fmu)

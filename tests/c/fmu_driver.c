@@ -1,12 +1,14 @@
-/* One FMI 2.0 co-simulation driver for every platform the FMUs carry: it loads
- * the unpacked FMUs' binaries as importers do (fmu_loader.c, shared_library.c:
- * dlopen on Linux, LoadLibrary on Windows, so the same source built with
- * MinGW-w64 runs the win64 DLLs under Wine) and writes what it computed, so
- * that the results of two platforms can be compared number for number.
+/* One co-simulation driver for every platform and both editions the FMUs carry:
+ * it loads the unpacked FMUs' binaries as importers do (fmu_loader.c,
+ * shared_library.c: dlopen on Linux, LoadLibrary on Windows, so the same source
+ * built with MinGW-w64 runs the Windows DLLs under Wine, and built for aarch64
+ * runs under qemu-user) and writes what it computed, so that the results of two
+ * platforms can be compared number for number. FMI 3.0 FMUs are driven through
+ * the same calls, which fmu3_loader.c maps to the fmi3 functions on whole arrays.
  *
  *   fmu_driver ROOT OUT_DIR [SCENARIO.params ...] [--checks]
  *
- * ROOT holds the unpacked FMUs SpacecraftPlant/, AttitudeController/ and
+ * ROOT holds the unpacked FMUs (of one edition) SpacecraftPlant/, AttitudeController/ and
  * AttitudeLoop/. For each parameter file NAME.params it writes, in OUT_DIR:
  *   NAME-closed-loop.csv  plant and controller coupled (Gauss-Seidel, as the
  *                         project's master: plant outputs -> controller inputs,
@@ -36,6 +38,7 @@
 #include "fmu_loader.h"
 #include "harness_common.h"
 #include "scenario.h"
+#include "shared_library.h"
 
 #define FMU_COUNT_OF(ARRAY) (sizeof(ARRAY) / sizeof((ARRAY)[0]))
 
@@ -334,7 +337,21 @@ static bool run_scenario(const fmu_set *fmus, const char *path, const char *out_
 
 /* ---- --checks: bad calls and bad inputs, FMU state, instantiate/free ---- */
 
+/* What the checks expect of each edition */
 typedef struct {
+    const char *prefix;         /* of the FMI functions and status names: "fmi2" or "fmi3" */
+    const char *token_mismatch; /* the refusal of a wrong GUID (3.0: instantiation token) */
+    const char *locations[4];   /* fmuResourceLocation (3.0: resourcePath) forms other importers pass */
+} edition;
+
+static const edition FMI2 = {"fmi2", "fmuGUID does not match",
+                             {"file:///C:/Program%20Files/FMUs/resources", "file:/C:/FMUs/resources",
+                              "file://localhost/C:/FMUs/resources", NULL}};
+static const edition FMI3 = {"fmi3", "instantiationToken does not match",
+                             {"C:\\Program Files\\FMUs\\resources\\", "/opt/fmus/resources/", NULL, NULL}};
+
+typedef struct {
+    const edition *edition;
     FILE *log;
     char messages[8192]; /* every message logged since the last case, "; " between them */
     fmi2CallbackFunctions callbacks;
@@ -357,7 +374,9 @@ static void record_message(fmi2ComponentEnvironment environment, fmi2String inst
 /* One refusal: `status` must be `expected` and the logged messages must contain `fragment`. */
 static void expect_refusal(checks *k, const char *name, fmi2Status status, fmi2Status expected, const char *fragment)
 {
-    fprintf(k->log, "%s | %s | %s\n", name, fmu_status_name(status), k->messages);
+    /* the status named as the edition names it: fmu_status_name's without "fmi2" */
+    fprintf(k->log, "%s | %s%s | %s\n", name, k->edition->prefix, fmu_status_name(status) + strlen("fmi2"),
+            k->messages);
     EXPECT_STATUS(status, expected, name);
     if (!k->messages[0] || !strstr(k->messages, fragment)) {
         harness_failures++;
@@ -392,21 +411,19 @@ static fmi2Component initialized(checks *k, const fmu_lib *lib, double stop_time
 
 static void check_instantiation(checks *k, const fmu_lib *plant)
 {
-    expect_no_instance(k, "fmi2Instantiate with a wrong GUID",
-                       plant->Instantiate("plant", fmi2CoSimulation, "{00000000-0000-0000-0000-000000000000}",
-                                          plant->resource_uri, &k->callbacks, fmi2False, fmi2False),
-                       "fmuGUID does not match");
-    expect_no_instance(k, "fmi2Instantiate with an empty name",
-                       plant->Instantiate("", fmi2CoSimulation, plant->guid, plant->resource_uri, &k->callbacks,
-                                          fmi2False, fmi2False),
+    expect_no_instance(k, "instantiate with a wrong GUID",
+                       fmu_instantiate_as(plant, "plant", "{00000000-0000-0000-0000-000000000000}",
+                                          plant->resource_uri, &k->callbacks, false),
+                       k->edition->token_mismatch);
+    expect_no_instance(k, "instantiate with an empty name",
+                       fmu_instantiate_as(plant, "", plant->guid, plant->resource_uri, &k->callbacks, false),
                        "instanceName is empty");
-    /* the resource-location forms importers pass on Windows and elsewhere: none is refused */
-    const char *locations[] = {plant->resource_uri, "file:///C:/Program%20Files/FMUs/resources",
-                               "file:/C:/FMUs/resources", "file://localhost/C:/FMUs/resources", NULL};
-    for (size_t i = 0; i < FMU_COUNT_OF(locations); i++) {
-        fmi2Component c = plant->Instantiate("plant", fmi2CoSimulation, plant->guid, locations[i], &k->callbacks,
-                                             fmi2False, fmi2False);
-        EXPECT_TRUE(c != NULL, "fmi2Instantiate with each form of fmuResourceLocation");
+    /* the resource locations importers pass on Windows and elsewhere, and none: none is refused */
+    const char *const *locations = k->edition->locations;
+    for (size_t i = 0; i == 0 || locations[i - 1]; i++) {
+        fmi2Component c = fmu_instantiate_as(plant, "plant", plant->guid, i ? locations[i - 1] : plant->resource_uri,
+                                             &k->callbacks, false);
+        EXPECT_TRUE(c != NULL, "instantiate with each form of the resource location");
         plant->FreeInstance(c);
     }
 }
@@ -414,8 +431,9 @@ static void check_instantiation(checks *k, const fmu_lib *plant)
 static void check_bad_calls(checks *k, const fmu_lib *plant, const fmu_lib *controller)
 {
     fmi2Component p = fresh(k, plant);
-    expect_refusal(k, "fmi2DoStep before initialization", plant->DoStep(p, 0.0, 0.01, fmi2True), fmi2Error,
-                   "fmi2DoStep: illegal call in state instantiated");
+    char illegal[64];
+    snprintf(illegal, sizeof illegal, "%sDoStep: illegal call in state instantiated", k->edition->prefix);
+    expect_refusal(k, "doStep before initialization", plant->DoStep(p, 0.0, 0.01, fmi2True), fmi2Error, illegal);
     plant->FreeInstance(p);
     const fmi2ValueReference parameterization = fmu_vr(plant, "parameterization");
     const fmi2Integer zero = 0, five = 5;
@@ -449,7 +467,7 @@ static void check_bad_calls(checks *k, const fmu_lib *plant, const fmu_lib *cont
     controller->SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2True, 1.0);
     controller->EnterInitializationMode(c);
     expect_refusal(k, "tau = -0.5", controller->ExitInitializationMode(c), fmi2Error, "tau = -0.5 must be > 0");
-    EXPECT_STATUS(controller->Reset(c), fmi2OK, "fmi2Reset after tau = -0.5");
+    EXPECT_STATUS(controller->Reset(c), fmi2OK, "reset after tau = -0.5");
     controller->SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2True, 1.0);
     controller->EnterInitializationMode(c);
     EXPECT_STATUS(controller->ExitInitializationMode(c), fmi2OK, "a valid run after fmi2Reset");
@@ -460,27 +478,27 @@ static void check_bad_calls(checks *k, const fmu_lib *plant, const fmu_lib *cont
     controller->FreeInstance(c);
 
     p = initialized(k, plant, 1.0);
-    expect_refusal(k, "fmi2DoStep at a wrong communication point", plant->DoStep(p, 0.5, 0.01, fmi2True),
+    expect_refusal(k, "doStep at a wrong communication point", plant->DoStep(p, 0.5, 0.01, fmi2True),
                    fmi2Error, "does not match the FMU time");
     plant->FreeInstance(p);
     const fmi2Real tiny = -1e-5;
     p = initialized(k, plant, 1.0);
-    expect_refusal(k, "fmi2DoStep with a step of -1e-5 s", plant->DoStep(p, 0.0, tiny, fmi2True), fmi2Error,
+    expect_refusal(k, "doStep with a step of -1e-5 s", plant->DoStep(p, 0.0, tiny, fmi2True), fmi2Error,
                    "communicationStepSize = -1e-05 must be > 0");
     plant->FreeInstance(p);
     p = initialized(k, plant, 1.0);
-    expect_refusal(k, "fmi2DoStep past stopTime", plant->DoStep(p, 0.0, 2.0, fmi2True), fmi2Error,
+    expect_refusal(k, "doStep past stopTime", plant->DoStep(p, 0.0, 2.0, fmi2True), fmi2Error,
                    "goes past stopTime = 1");
     plant->FreeInstance(p);
     p = initialized(k, plant, 1.0);
     const fmi2ValueReference unknown = 100000;
     fmi2Real value;
-    expect_refusal(k, "fmi2GetReal of an unknown value reference", plant->GetReal(p, &unknown, 1, &value), fmi2Error,
+    expect_refusal(k, "getting a Real of an unknown value reference", plant->GetReal(p, &unknown, 1, &value), fmi2Error,
                    "value reference 100000");
     plant->FreeInstance(p);
     p = initialized(k, plant, 1.0);
     const fmi2String categories[] = {"noSuchCategory"};
-    expect_refusal(k, "fmi2SetDebugLogging with an unknown category", plant->SetDebugLogging(p, fmi2True, 1, categories),
+    expect_refusal(k, "setDebugLogging with an unknown category", plant->SetDebugLogging(p, fmi2True, 1, categories),
                    fmi2Warning, "unknown log category 'noSuchCategory'");
     plant->FreeInstance(p);
 }
@@ -504,13 +522,13 @@ static void check_bad_states(checks *k, const fmu_lib *plant, const fmu_lib *con
     fmi2Byte *blob = serialized(plant, p, &size);
     fmi2Byte *controller_blob = serialized(controller, c, &controller_size);
     fmi2FMUstate state = NULL;
-    expect_refusal(k, "fmi2DeSerializeFMUstate of a truncated blob",
+    expect_refusal(k, "deserializing a truncated blob",
                    plant->DeSerializeFMUstate(p, blob, size / 2, &state), fmi2Error, "");
     EXPECT_TRUE(state == NULL, "no state from a truncated blob");
     blob[size - 1] ^= 0x40;
-    expect_refusal(k, "fmi2DeSerializeFMUstate of a blob with a flipped byte",
+    expect_refusal(k, "deserializing a blob with a flipped byte",
                    plant->DeSerializeFMUstate(p, blob, size, &state), fmi2Error, "checksum mismatch");
-    expect_refusal(k, "fmi2DeSerializeFMUstate of the controller's blob",
+    expect_refusal(k, "deserializing the controller's blob",
                    plant->DeSerializeFMUstate(p, controller_blob, controller_size, &state), fmi2Error, "");
     free(blob);
     free(controller_blob);
@@ -596,7 +614,7 @@ static void run_checks(const fmu_set *fmus, const char *out_dir)
 {
     char path[PATH_CAPACITY];
     snprintf(path, sizeof path, "%s/checks.log", out_dir);
-    checks k = {.log = fopen(path, "w")};
+    checks k = {.edition = fmus->plant.fmi3 ? &FMI3 : &FMI2, .log = fopen(path, "w")};
     if (!k.log) {
         EXPECT_TRUE(false, "open checks.log");
         return;
@@ -626,8 +644,8 @@ int main(int argc, char **argv)
         snprintf(folder, sizeof folder, "%s/%s", argv[1], names[i]);
         if (!fmu_load(libs[i], folder)) return 1;
     }
-    printf("%s: %s %s %s\n", fmus.plant.GetTypesPlatform(), fmus.plant.identifier, fmus.controller.identifier,
-           fmus.loop.identifier);
+    printf("FMI %s, " FMU3_PLATFORM ": %s %s %s\n", fmus.plant.GetVersion(), fmus.plant.identifier,
+           fmus.controller.identifier, fmus.loop.identifier);
     for (int i = 3; i < argc; i++) {
         if (!strcmp(argv[i], "--checks")) {
             run_checks(&fmus, argv[2]);

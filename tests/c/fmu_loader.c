@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fmu3_loader.h"
 #include "shared_library.h"
 
 enum { PATH_CAPACITY = 4096 };
@@ -26,9 +27,7 @@ static char *read_file(const char *path)
     return text;
 }
 
-/* The value of attribute `name` of the element starting at `element` (up to
- * its '>'), copied into out; false when absent. */
-static bool attribute(const char *element, const char *name, char *out, size_t size)
+bool fmu_xml_attribute(const char *element, const char *name, char *out, size_t size)
 {
     const char *end = strchr(element, '>');
     char key[64];
@@ -49,8 +48,8 @@ static bool parse_description(fmu_lib *lib, const char *xml)
 {
     const char *root = strstr(xml, "<fmiModelDescription");
     const char *cs = strstr(xml, "<CoSimulation");
-    if (!root || !cs || !attribute(root, "guid", lib->guid, sizeof lib->guid) ||
-        !attribute(cs, "modelIdentifier", lib->identifier, sizeof lib->identifier)) {
+    if (!root || !cs || !fmu_xml_attribute(root, "guid", lib->guid, sizeof lib->guid) ||
+        !fmu_xml_attribute(cs, "modelIdentifier", lib->identifier, sizeof lib->identifier)) {
         return false;
     }
     lib->n_vars = 0;
@@ -58,12 +57,13 @@ static bool parse_description(fmu_lib *lib, const char *xml)
         if (lib->n_vars == FMU_MAX_VARIABLES) return false;
         fmu_var *v = &lib->vars[lib->n_vars++];
         char text[64] = "";
-        if (!attribute(at, "name", v->name, sizeof v->name) || !attribute(at, "valueReference", text, sizeof text)) {
+        if (!fmu_xml_attribute(at, "name", v->name, sizeof v->name) ||
+            !fmu_xml_attribute(at, "valueReference", text, sizeof text)) {
             return false;
         }
         v->vr = (unsigned)strtoul(text, NULL, 10);
         v->causality = 'l';
-        if (attribute(at, "causality", text, sizeof text)) {
+        if (fmu_xml_attribute(at, "causality", text, sizeof text)) {
             v->causality = !strcmp(text, "parameter") ? 'p' : !strcmp(text, "input") ? 'i'
                            : !strcmp(text, "output")  ? 'o' : !strcmp(text, "local") ? 'l' : 'x';
         }
@@ -75,7 +75,7 @@ static bool parse_description(fmu_lib *lib, const char *xml)
                   : !strncmp(type, "<Integer", 8)     ? 'I'
                   : !strncmp(type, "<Enumeration", 12) ? 'E'
                   : !strncmp(type, "<Boolean", 8)     ? 'B' : 'S';
-        v->has_start = attribute(type, "start", text, sizeof text);
+        v->has_start = fmu_xml_attribute(type, "start", text, sizeof text);
         v->start = 0.0;
         if (v->has_start) {
             v->start = !strcmp(text, "true") ? 1.0 : !strcmp(text, "false") ? 0.0 : strtod(text, NULL);
@@ -93,6 +93,13 @@ bool fmu_load(fmu_lib *lib, const char *folder)
     if (!xml) {
         fprintf(stderr, "fmu_load: cannot read %s\n", path);
         return false;
+    }
+    const char *root = strstr(xml, "<fmiModelDescription");
+    char version[16] = "";
+    if (root && fmu_xml_attribute(root, "fmiVersion", version, sizeof version) && !strncmp(version, "3.", 2)) {
+        const bool loaded = fmu3_load(lib, folder, xml);
+        free(xml);
+        return loaded;
     }
     const bool parsed = parse_description(lib, xml);
     free(xml);
@@ -126,6 +133,7 @@ void fmu_unload(fmu_lib *lib)
 {
     if (lib->handle && !getenv("FMU_LOADER_NO_DLCLOSE")) library_close(lib->handle);
     lib->handle = NULL;
+    fmu3_unload(lib);
 }
 
 const fmu_var *fmu_find(const fmu_lib *lib, const char *name)
@@ -196,11 +204,18 @@ fmi2CallbackFunctions log_sink_callbacks(log_sink *sink)
     return callbacks;
 }
 
+fmi2Component fmu_instantiate_as(const fmu_lib *lib, const char *name, const char *guid, const char *location,
+                                 const fmi2CallbackFunctions *callbacks, bool logging_on)
+{
+    if (lib->fmi3) return fmu3_instantiate(lib, name, guid, location, callbacks, logging_on);
+    return lib->Instantiate(name, fmi2CoSimulation, guid, location, callbacks, fmi2False,
+                            logging_on ? fmi2True : fmi2False);
+}
+
 fmi2Component fmu_instantiate(const fmu_lib *lib, const char *name, const fmi2CallbackFunctions *callbacks,
                               bool logging_on)
 {
-    return lib->Instantiate(name, fmi2CoSimulation, lib->guid, lib->resource_uri, callbacks, fmi2False,
-                            logging_on ? fmi2True : fmi2False);
+    return fmu_instantiate_as(lib, name, lib->guid, lib->resource_uri, callbacks, logging_on);
 }
 
 const char *fmu_status_name(fmi2Status status)

@@ -3,7 +3,8 @@
  * modelDescription.xml (GUID, model identifier, variables), loads its
  * binaries/<platform>/<modelIdentifier> library (shared_library.h: dlopen with
  * RTLD_LOCAL, or LoadLibrary on Windows) and resolves every FMI 2.0
- * co-simulation function. No part of the FMU's own sources is used. */
+ * co-simulation function. An FMI 3.0 FMU is loaded behind the same functions
+ * (fmu3_loader.h). No part of the FMU's own sources is used. */
 #ifndef FMU_LOADER_H
 #define FMU_LOADER_H
 
@@ -39,14 +40,19 @@ typedef struct {
     char resource_uri[PATH_MAX_URI];
     fmu_var vars[FMU_MAX_VARIABLES];
     size_t n_vars;
+    struct fmu3_binding *fmi3; /* an FMI 3.0 FMU's functions and arrays (fmu3_loader.c); NULL for 2.0 */
 #define FMU_POINTER(NAME) fmi2##NAME##TYPE *NAME;
     FMU_FUNCTIONS(FMU_POINTER)
 #undef FMU_POINTER
 } fmu_lib;
 
-/* Loads the unpacked FMU in `folder`; false (and a message on stderr) on failure. */
+/* Loads the unpacked FMU in `folder`, of FMI 2.0 or 3.0; false (and a message on stderr) on failure. */
 bool fmu_load(fmu_lib *lib, const char *folder);
 void fmu_unload(fmu_lib *lib);
+
+/* The value of attribute `name` of the XML element starting at `element` (up to
+ * its '>'), copied into out; false when absent. */
+bool fmu_xml_attribute(const char *element, const char *name, char *out, size_t size);
 
 /* The variable called `name`, or NULL. */
 const fmu_var *fmu_find(const fmu_lib *lib, const char *name);
@@ -74,6 +80,9 @@ fmi2CallbackFunctions log_sink_callbacks(log_sink *sink);
 /* Instantiate `lib` for co-simulation; *callbacks must outlive the instance. */
 fmi2Component fmu_instantiate(const fmu_lib *lib, const char *name, const fmi2CallbackFunctions *callbacks,
                               bool logging_on);
+/* The same with a GUID (3.0: instantiation token) and resource location (3.0: path) of the caller's. */
+fmi2Component fmu_instantiate_as(const fmu_lib *lib, const char *name, const char *guid, const char *location,
+                                 const fmi2CallbackFunctions *callbacks, bool logging_on);
 
 const char *fmu_status_name(fmi2Status status);
 

@@ -31,11 +31,16 @@ void library_close(void *library)
     FreeLibrary((HMODULE)library);
 }
 
+bool absolute_path(const char *folder, char *path, size_t size)
+{
+    const DWORD n = GetFullPathNameA(folder, (DWORD)size, path, NULL);
+    return n > 0 && n < size;
+}
+
 bool folder_uri(const char *folder, char *uri, size_t size)
 {
     char absolute[MAX_PATH];
-    const DWORD n = GetFullPathNameA(folder, sizeof absolute, absolute, NULL);
-    if (n == 0 || n >= sizeof absolute) return false;
+    if (!absolute_path(folder, absolute, sizeof absolute)) return false;
     for (char *c = absolute; *c; c++) {
         if (*c == '\\') *c = '/';
     }
@@ -66,10 +71,18 @@ void library_close(void *library)
     dlclose(library);
 }
 
+bool absolute_path(const char *folder, char *path, size_t size)
+{
+    char absolute[PATH_MAX];
+    if (!realpath(folder, absolute) || strlen(absolute) >= size) return false;
+    memcpy(path, absolute, strlen(absolute) + 1);
+    return true;
+}
+
 bool folder_uri(const char *folder, char *uri, size_t size)
 {
     char absolute[PATH_MAX];
-    if (!realpath(folder, absolute)) return false;
+    if (!absolute_path(folder, absolute, sizeof absolute)) return false;
     const int written = snprintf(uri, size, "file://%s", absolute);
     return written > 0 && (size_t)written < size;
 }
