@@ -5,8 +5,9 @@
   -std=c99 -Wall -Wextra -pedantic -Werror.
 - The macOS command of docs/INTEROP.md, run on Linux with clang (the substitutions
   are LINUX_FOR_MACOS), rebuilds a binary that simulates like the shipped one.
-- The linux64 binaries load on old distributions: no glibc symbol version above
-  GLIBC_2.17, no shared library other than libc and libm.
+- The Linux binaries (2.0 linux64; 3.0 x86_64-linux and aarch64-linux) load on old
+  distributions: no glibc symbol version above GLIBC_2.17, no shared library other than
+  libc and libm.
 """
 import ctypes
 import re
@@ -96,25 +97,36 @@ def test_the_macos_command_rebuilds_a_binary_that_simulates_like_the_shipped_one
         assert np.allclose(rebuilt[column], reference[column], rtol=1e-12, atol=1e-12), column
 
 
-def glibc_versions(binary):
-    table = subprocess.run(["objdump", "-T", str(binary)], capture_output=True, text=True, check=True).stdout
+def glibc_versions(binary, objdump="objdump"):
+    table = subprocess.run([objdump, "-T", str(binary)], capture_output=True, text=True, check=True).stdout
     return {tuple(int(part) for part in version.split("."))
             for version in re.findall(r"GLIBC_([0-9.]+)", table)}
 
 
-def needed_libraries(binary):
-    headers = subprocess.run(["objdump", "-p", str(binary)], capture_output=True, text=True, check=True).stdout
+def needed_libraries(binary, objdump="objdump"):
+    headers = subprocess.run([objdump, "-p", str(binary)], capture_output=True, text=True, check=True).stdout
     return set(re.findall(r"NEEDED\s+(\S+)", headers))
 
 
+# the Linux binaries of each edition, and the objdump that reads them (Debian binutils;
+# binutils-aarch64-linux-gnu, which gcc-aarch64-linux-gnu brings)
+LINUX_BINARIES = [(2, "linux64", "objdump"), (3, "x86_64-linux", "objdump"),
+                  (3, "aarch64-linux", "aarch64-linux-gnu-objdump")]
+
+
+@pytest.mark.parametrize("fmi_version, platform, objdump", LINUX_BINARIES)
 @pytest.mark.parametrize("name", FMUS)
-def test_the_linux64_binary_loads_on_old_distributions(name, tmp_path):
-    if shutil.which("objdump") is None:
-        pytest.skip("no objdump (Debian binutils)")
-    binary = unpacked(name, tmp_path) / "binaries" / "linux64" / f"{name}.so"
-    versions = glibc_versions(binary)
+def test_the_linux_binary_loads_on_old_distributions(name, fmi_version, platform, objdump, tmp_path):
+    if shutil.which(objdump) is None:
+        pytest.skip(f"no {objdump}")
+    with zipfile.ZipFile(fmu_path(name, fmi_version=fmi_version)) as archive:
+        if f"binaries/{platform}/{name}.so" not in archive.namelist():
+            pytest.skip(f"the FMU has no binaries/{platform} (built without its cross compiler)")
+        binary = archive.extract(f"binaries/{platform}/{name}.so", tmp_path)
+    versions = glibc_versions(binary, objdump)
     newest = max(versions)
-    print(f"{name}.so: newest symbol version GLIBC_{'.'.join(map(str, newest))}, "
-          f"needs {sorted(needed_libraries(binary))}")
+    print(f"FMI {fmi_version} {platform}/{name}.so: newest symbol version GLIBC_{'.'.join(map(str, newest))}, "
+          f"needs {sorted(needed_libraries(binary, objdump))}")
     assert versions and newest <= OLDEST_GLIBC, f"GLIBC_{'.'.join(map(str, newest))}"
-    assert needed_libraries(binary) <= ALLOWED_LIBRARIES, needed_libraries(binary) - ALLOWED_LIBRARIES
+    libraries = needed_libraries(binary, objdump)
+    assert libraries <= ALLOWED_LIBRARIES, libraries - ALLOWED_LIBRARIES

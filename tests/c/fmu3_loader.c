@@ -85,7 +85,8 @@ static bool add_variable(fmu_lib *lib, const char *at, value_type type)
     if (tag_end[-1] != '/') {
         const char *end = strstr(tag_end, "</");
         for (const char *d = strstr(tag_end, "<Dimension"); d && d < end; d = strstr(d + 1, "<Dimension")) {
-            if (n_dims == 8 || !fmu_xml_attribute(d, "start", text, sizeof text)) return false; /* no structural parameters */
+            /* a fixed size: the FMUs have no structural parameters */
+            if (n_dims == 8 || !fmu_xml_attribute(d, "start", text, sizeof text)) return false;
             dims[n_dims] = (unsigned)strtoul(text, NULL, 10);
             length *= dims[n_dims++];
         }
@@ -228,7 +229,9 @@ static fmi2Status transfer(component *c, const fmi2ValueReference vrs[], size_t 
                 if (n_values + e.length > FMU_MAX_VARIABLES) return fmi2Fatal;
                 arrays[n_arrays] = e.array;
                 offset_of[n_arrays++] = n_values;
-                for (unsigned k = 0; k < e.length; k++) whole[n_values + k] = e.passed_on ? 0.0 : c->values[e.first + k];
+                for (unsigned k = 0; k < e.length; k++) {
+                    whole[n_values + k] = e.passed_on ? 0.0 : c->values[e.first + k];
+                }
                 n_values += e.length;
             }
             if (set) whole[offset_of[a] + index_in_array(&e, vrs[i])] = values[i];

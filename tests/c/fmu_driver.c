@@ -644,8 +644,8 @@ int main(int argc, char **argv)
         snprintf(folder, sizeof folder, "%s/%s", argv[1], names[i]);
         if (!fmu_load(libs[i], folder)) return 1;
     }
-    printf("FMI %s, " FMU3_PLATFORM ": %s %s %s\n", fmus.plant.GetVersion(), fmus.plant.identifier,
-           fmus.controller.identifier, fmus.loop.identifier);
+    printf("FMI %s, %s: %s %s %s\n", fmus.plant.GetVersion(), fmus.plant.fmi3 ? FMU3_PLATFORM : FMU_PLATFORM,
+           fmus.plant.identifier, fmus.controller.identifier, fmus.loop.identifier);
     for (int i = 3; i < argc; i++) {
         if (!strcmp(argv[i], "--checks")) {
             run_checks(&fmus, argv[2]);
