@@ -40,8 +40,10 @@ typedef struct {
     fmi3Instance instance;
     const fmi2CallbackFunctions *callbacks;
     char name[FMU_NAME_CAPACITY];
-    fmi2Boolean tolerance_defined, stop_defined; /* fmi2SetupExperiment's, for fmi3EnterInitializationMode */
-    double tolerance, start_time, stop_time;
+    struct {
+        fmi2Boolean tolerance_defined, stop_defined;
+        double tolerance, start_time, stop_time;
+    } experiment; /* fmi2SetupExperiment's arguments, for fmi3EnterInitializationMode */
     double values[FMU_MAX_VARIABLES]; /* of every element: its last value set, or its start value */
 } component;
 
@@ -185,27 +187,18 @@ static fmi3Status call(const component *c, value_type type, bool set, const fmi3
         booleans[k] = values[k] != 0.0;
     }
     fmi3Status status = fmi3Error;
+#define ARRAY_CALL(TYPE, BUFFER) (set ? f->Set##TYPE(c->instance, arrays, n, BUFFER, n_values) \
+                                      : f->Get##TYPE(c->instance, arrays, n, BUFFER, n_values))
     switch (type) {
-    case FLOAT64:
-        status = set ? f->SetFloat64(c->instance, arrays, n, values, n_values)
-                     : f->GetFloat64(c->instance, arrays, n, values, n_values);
-        break;
-    case INT32:
-        status = set ? f->SetInt32(c->instance, arrays, n, int32s, n_values)
-                     : f->GetInt32(c->instance, arrays, n, int32s, n_values);
-        for (size_t k = 0; !set && k < n_values; k++) values[k] = int32s[k];
-        break;
-    case INT64:
-        status = set ? f->SetInt64(c->instance, arrays, n, int64s, n_values)
-                     : f->GetInt64(c->instance, arrays, n, int64s, n_values);
-        for (size_t k = 0; !set && k < n_values; k++) values[k] = (double)int64s[k];
-        break;
-    case BOOLEAN:
-        status = set ? f->SetBoolean(c->instance, arrays, n, booleans, n_values)
-                     : f->GetBoolean(c->instance, arrays, n, booleans, n_values);
-        for (size_t k = 0; !set && k < n_values; k++) values[k] = booleans[k];
-        break;
+    case FLOAT64: status = ARRAY_CALL(Float64, values); break;
+    case INT32: status = ARRAY_CALL(Int32, int32s); break;
+    case INT64: status = ARRAY_CALL(Int64, int64s); break;
+    case BOOLEAN: status = ARRAY_CALL(Boolean, booleans); break;
     case N_TYPES: break;
+    }
+#undef ARRAY_CALL
+    for (size_t k = 0; !set && type != FLOAT64 && k < n_values; k++) {
+        values[k] = type == INT32 ? int32s[k] : type == INT64 ? (double)int64s[k] : booleans[k];
     }
     return status;
 }
@@ -322,19 +315,21 @@ static fmi2Status setup_experiment(fmi2Component c, fmi2Boolean tolerance_define
                                    fmi2Real start_time, fmi2Boolean stop_defined, fmi2Real stop_time)
 {
     component *k = c;
-    k->tolerance_defined = tolerance_defined;
-    k->tolerance = tolerance;
-    k->start_time = start_time;
-    k->stop_defined = stop_defined;
-    k->stop_time = stop_time;
+    k->experiment.tolerance_defined = tolerance_defined;
+    k->experiment.stop_defined = stop_defined;
+    k->experiment.tolerance = tolerance;
+    k->experiment.start_time = start_time;
+    k->experiment.stop_time = stop_time;
     return fmi2OK;
 }
 
 static fmi2Status enter_initialization_mode(fmi2Component c)
 {
     const component *k = c;
-    return status2(api(c)->EnterInitializationMode(k->instance, k->tolerance_defined != fmi2False, k->tolerance,
-                                                   k->start_time, k->stop_defined != fmi2False, k->stop_time));
+    return status2(api(c)->EnterInitializationMode(k->instance, k->experiment.tolerance_defined != fmi2False,
+                                                   k->experiment.tolerance, k->experiment.start_time,
+                                                   k->experiment.stop_defined != fmi2False,
+                                                   k->experiment.stop_time));
 }
 
 static fmi2Status exit_initialization_mode(fmi2Component c)
