@@ -23,7 +23,8 @@ from orchestration.scenario import load_scenario
 REPOSITORY = Path(__file__).resolve().parents[1]
 DRIVER_SOURCES = [REPOSITORY / "tests" / "c" / name for name in
                   ("fmu_driver.c", "fmu_loader.c", "fmu3_loader.c", "shared_library.c", "scenario.c")]
-SCENARIOS = ("paper-tracking", "problem1-euler", "problem2-rodrigues")
+SCENARIOS = tuple(sorted(path.parent.name for path in (REPOSITORY / "orchestration" / "scenarios")
+                         .glob("*/SystemStructure.ssd")))  # every shipped scenario
 RUNS = ("closed-loop", "loop-fmu", "open-loop")
 TOLERANCE = 1e-12  # rad (and the same bound on every other output)
 NATIVE_COMPILER = shutil.which("cc") or "gcc"

@@ -220,6 +220,18 @@ static fmi2Component start(const fmu_lib *lib, const char *name, const fmi2Callb
 
 /* ---- the runs of one scenario ---------------------------------------- */
 
+/* False when the run ends at this step: a step discarded (a singular attitude) ends it
+ * as it ends the project's master's, with the results up to the last point reached. */
+static bool stepped(fmi2Status status, const char *what, double t)
+{
+    if (status == fmi2Discard) {
+        printf("%s discarded the step from t = %.17g: the run ends there\n", what, t);
+        return false;
+    }
+    EXPECT_AT_MOST(status, fmi2OK, what);
+    return true;
+}
+
 static long step_count(const scenario_file *s)
 {
     return lround(s->stop_time / s->step);
@@ -278,8 +290,10 @@ static void run_plant_and_controller(const fmu_set *fmus, const scenario_file *s
             EXPECT_AT_MOST(write_row(out, t, recorders, 2), fmi2Warning, "record");
         }
         if (k == n) break;
-        EXPECT_AT_MOST(plant->DoStep(p, t, s->step, fmi2True), fmi2OK, "plant doStep");
-        EXPECT_AT_MOST(controller->DoStep(c, t, s->step, fmi2True), fmi2OK, "controller doStep");
+        if (!stepped(plant->DoStep(p, t, s->step, fmi2True), "plant doStep", t) ||
+            !stepped(controller->DoStep(c, t, s->step, fmi2True), "controller doStep", t)) {
+            break;
+        }
     }
     fclose(out);
     plant->Terminate(p);
@@ -309,12 +323,13 @@ static void run_loop_fmu(const fmu_set *fmus, const scenario_file *s, const char
     recorder_init(&outputs, loop, l, "");
     write_header(out, &outputs, 1);
     const long n = step_count(s);
-    for (long k = 0; k < n && harness_failures == 0; k++) {
+    long k = 0;
+    for (; k < n && harness_failures == 0; k++) {
         const double t = (double)k * s->step;
         if (k % s->record_interval == 0) EXPECT_AT_MOST(write_row(out, t, &outputs, 1), fmi2Warning, "record");
-        EXPECT_AT_MOST(loop->DoStep(l, t, s->step, fmi2True), fmi2OK, "loop doStep");
+        if (!stepped(loop->DoStep(l, t, s->step, fmi2True), "loop doStep", t)) break;
     }
-    EXPECT_AT_MOST(write_row(out, (double)n * s->step, &outputs, 1), fmi2Warning, "record");
+    if (k == n) EXPECT_AT_MOST(write_row(out, (double)n * s->step, &outputs, 1), fmi2Warning, "record");
     fclose(out);
     loop->Terminate(l);
     loop->FreeInstance(l);
