@@ -38,12 +38,7 @@ MISSING_SCHEMA = "could not load the ssd schema file"
 
 
 def omsimulator() -> Path:
-    path = os.environ.get("OMSIMULATOR")
-    if not path:
-        pytest.skip("OMSIMULATOR (the OMSimulator executable) not set")
-    if not (Path(path).is_file() and os.access(path, os.X_OK)):
-        pytest.fail(f"OMSIMULATOR={path} is not an executable file")
-    return Path(path)
+    return ic.executable_named_by("OMSIMULATOR", "the OMSimulator executable")
 
 
 def library(executable: Path) -> Path:
@@ -130,7 +125,9 @@ def run_api(library_path: str, archive: str, parameters: dict, stop_time: float,
             result_file: str) -> tuple[dict, list]:
     """OMSimulator's C API on the archive: import, instantiate, initialize, read back
     `parameters` ({instance: {variable: SSV type}}), simulate to stop_time into
-    result_file. Returns (read-back, the log messages). For ic.isolated."""
+    result_file. Returns (read-back, the log messages). For ic.isolated; its temporary
+    folders go beside result_file (OMSimulator makes them in the working directory)."""
+    os.chdir(os.path.dirname(result_file))
     oms = ctypes.CDLL(library_path)
     messages = []
     callback = ctypes.CFUNCTYPE(None, ctypes.c_int, ctypes.c_char_p)(
@@ -187,8 +184,9 @@ def run_python_api(package_folder: str, archive: str, parameters: dict, step: fl
     """OMSimulator 3's Python API (its package in `package_folder`) on the archive: SSP,
     instantiate, the fixed step (this API does not read FixedStepMaster), initialize, read
     back `parameters` ({instance: [variable]}), simulate. Returns the read-back. For
-    ic.isolated."""
+    ic.isolated; its temporary folders go beside result_file."""
     import sys
+    os.chdir(os.path.dirname(result_file))
     sys.path.insert(0, package_folder)
     from OMSimulator import SSP, CRef
     model = SSP(archive)
