@@ -1,0 +1,44 @@
+"""The FMI 2.0 and 3.0 editions of the same FMUs under the fmpy master, side by side: µs
+per communication step (best of --repeats whole runs) with the two FMUs (Master) and with
+AttitudeLoop (--engine loop), co-simulation, the 2.0 edition the baseline; the last rows
+of the two editions checked equal (the tests hold every row to 1e-12).
+
+    python bench/bench_fmi3.py [--repeats N]
+"""
+
+import argparse
+
+import numpy as np
+
+from common import best_of, header
+
+from orchestration.loop_engine import LoopMaster
+from orchestration.master import Master
+
+SCENARIOS = ("problem1-euler", "paper-tracking")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    arguments = parser.parse_args()
+    header("FMI 2.0 against FMI 3.0 editions under the fmpy master (co-simulation)")
+    print(f"{'scenario':<16} {'engine':<8} {'2.0 µs/step':>12} {'3.0 µs/step':>12} {'3.0 / 2.0':>10}")
+    for name in SCENARIOS:
+        for engine in (Master, LoopMaster):
+            per_step, last_rows = {}, {}
+            for fmi in (2, 3):
+                with engine(name, fmi=fmi) as master:
+                    scenario = master.scenario
+                    n_steps = round((scenario.stop_time - scenario.start_time) / scenario.step_size)
+                    best, _ = best_of(lambda: master.run(record_interval=n_steps), arguments.repeats)
+                    values = master.run(record_interval=n_steps).values
+                per_step[fmi] = best / n_steps * 1e6
+                last_rows[fmi] = np.array(values[-1].tolist())
+            assert np.array_equal(last_rows[2], last_rows[3]), f"{name}: the editions' last rows differ"
+            print(f"{name:<16} {engine.engine:<8} "
+                  f"{per_step[2]:12.2f} {per_step[3]:12.2f} {per_step[3] / per_step[2]:10.2f}")
+
+
+if __name__ == "__main__":
+    main()
