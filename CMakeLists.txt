@@ -261,10 +261,8 @@ function(add_fmu NAME)
         COMMAND $<TARGET_FILE:${NAME}_terminals_and_icons> ${staging3}/terminalsAndIcons/terminalsAndIcons.xml
         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/draw_icon.py ${NAME}
                 ${staging3}/terminalsAndIcons/icon.png
-        COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/draw_icon.py input
-                ${staging3}/terminalsAndIcons/input.png
-        COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/draw_icon.py output
-                ${staging3}/terminalsAndIcons/output.png
+        COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/draw_icon.py terminals
+                ${staging3}/terminalsAndIcons/terminalsAndIcons.xml
         COMMAND ${CMAKE_COMMAND} -E copy ${fmu3_sources} ${fmu3_headers} ${staging3}/sources/
         COMMAND ${CMAKE_COMMAND} -E chdir ${staging3}
                 ${CMAKE_COMMAND} -E tar cf ${fmu3} --format=zip modelDescription.xml binaries sources terminalsAndIcons

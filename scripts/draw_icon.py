@@ -1,10 +1,11 @@
 """Draw an FMU's icon, model.png at the FMU's root (FMI 2.0 section 2.1, shown by
 importers in their block libraries) and terminalsAndIcons/icon.png of the FMI 3.0
-editions, or the icon of a terminal (terminalsAndIcons/input.png, output.png), run by
+editions, or the icons of its terminals (terminalsAndIcons/input.png, output.png: those
+the iconBaseName attributes of its terminalsAndIcons.xml name, beside that file), run by
 the build:
 
     python scripts/draw_icon.py SpacecraftPlant|AttitudeController|AttitudeLoop OUTPUT.png
-    python scripts/draw_icon.py input|output OUTPUT.png
+    python scripts/draw_icon.py terminals TERMINALS_AND_ICONS.xml
 
 SpacecraftPlant: the spacecraft body with its body frame and the control torque M_c
 about an axis; AttitudeController: the body frame turned towards the dashed target
@@ -15,6 +16,8 @@ an output (on its right edge), as Modelica draws signal connectors; 32 x 32 pixe
 transparent around it.
 """
 import sys
+import xml.etree.ElementTree as ElementTree
+from pathlib import Path
 
 import matplotlib
 
@@ -121,10 +124,20 @@ def draw_terminal(kind, output):
     plt.close(figure)
 
 
+def draw_terminals(terminals_and_icons):
+    """The icon of every iconBaseName the file names, beside it."""
+    path = Path(terminals_and_icons)
+    names = {element.get("iconBaseName") for element in ElementTree.parse(path).iter("TerminalGraphicalRepresentation")}
+    for name in sorted(names):
+        if name not in ("input", "output"):
+            raise SystemExit(f"{path}: iconBaseName {name!r} is neither input nor output")
+        draw_terminal(name, path.parent / f"{name}.png")
+
+
 if __name__ == "__main__":
     if len(sys.argv) != 3:
         raise SystemExit(__doc__)
-    if sys.argv[1] in ("input", "output"):
-        draw_terminal(sys.argv[1], sys.argv[2])
+    if sys.argv[1] == "terminals":
+        draw_terminals(sys.argv[2])
     else:
         draw_icon(sys.argv[1], sys.argv[2])

@@ -263,3 +263,7 @@ def test_the_icons_are_png_images_where_the_file_says(model):
         drawn.append(box)
         png_size(archive_file(model, terminal.graphics["iconBaseName"] + ".png"))
     assert len(drawn) >= 2
+    with zipfile.ZipFile(fmu_path(model, fmi_version=3)) as archive:
+        pictures = {name for name in archive.namelist() if name.startswith(FOLDER) and name.endswith(".png")}
+    named = {f"{FOLDER}/{t.graphics['iconBaseName']}.png" for t in all_terminals(model) if t.graphics}
+    assert pictures == named | {f"{FOLDER}/icon.png"}, "a terminal icon that no terminal names, or one missing"

@@ -10,7 +10,7 @@
  * last '.'. <GraphicalRepresentation> places the FMU's icon,
  * terminalsAndIcons/icon.png, on the default coordinate system, a terminal
  * of inputs on its left edge, one of outputs on its right (input.png,
- * output.png; scripts/draw_icon.py draws the three). The program
+ * output.png; scripts/draw_icon.py draws them, those this file names). The program
  * fails (and so the build) on a member that is no variable of the 3.0 edition
  * (no table entry reads its field, or one inside an array), a local (a signal
  * is an input, an output or a parameter), a member name twice in a terminal,
