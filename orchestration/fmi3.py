@@ -46,6 +46,7 @@ class Element:
     array: object       # fmpy's ModelVariable
     offset: int
     size: int           # the number of values of the array
+    starts: tuple       # the start values of the whole array, as the description writes them
 
 
 def scalar_variables(description):
@@ -58,12 +59,12 @@ def scalar_variables(description):
             continue
         shape = tuple(variable.shape or ())
         size = math.prod(shape)
-        starts = variable.start.split() if shape and variable.start is not None else [variable.start] * size
+        starts = tuple(variable.start.split() if shape and variable.start is not None else [variable.start] * size)
         for offset, index in enumerate(itertools.product(*(range(1, n + 1) for n in shape))):
             name = f"{variable.name}[{','.join(map(str, index))}]" if shape else variable.name
             variables[name] = evolve(variable, name=name, type=TYPES[variable.type], start=starts[offset],
                                      shape=(), dimensions=[])
-            elements[name] = Element(variable, offset, size)
+            elements[name] = Element(variable, offset, size, starts)
     return variables, elements
 
 
@@ -107,7 +108,7 @@ class Instance3(_Instance):
             element = self.model.elements[name]
             array = element.array
             if array.name not in arrays:
-                arrays[array.name] = (array, [self.model.variables[n].start for n in self._names_of(array)])
+                arrays[array.name] = (array, list(element.starts))
             arrays[array.name][1][element.offset] = value
         try:
             for array, values in arrays.values():
@@ -119,9 +120,6 @@ class Instance3(_Instance):
                     self._set(array, values)
                 except SetupError as refused:
                     raise ParameterError(f"{self.name}.{array.name} = {values!r} refused: {refused}") from None
-
-    def _names_of(self, array):
-        return [name for name, element in self.model.elements.items() if element.array is array]
 
     def _set(self, array, values):
         as_type = {"Float64": float, "Boolean": _boolean}.get(array.type, int)   # a value or a start text
